@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(bipedsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Why: one switch per build flavour so the test script can build a plain and a sanitized tree.
+option(BIPEDSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BIPEDSIM_WERROR "Treat compiler warnings as errors" OFF)
+option(BIPEDSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BIPEDSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(BIPEDSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(BIPEDSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+
+# The library: one folder a module (see ../shared/DESIGN.md); headers sit beside sources.
+file(GLOB BIPEDSIM_SOURCES CONFIGURE_DEPENDS
+  src/model/*.cpp src/dynamics/*.cpp src/control/*.cpp src/contact/*.cpp src/sim/*.cpp
+  src/scenario/*.cpp src/analysis/*.cpp src/report/*.cpp)
+add_library(bipedsim_lib STATIC ${BIPEDSIM_SOURCES})
+set_target_properties(bipedsim_lib PROPERTIES OUTPUT_NAME bipedsim POSITION_INDEPENDENT_CODE ON)
+target_include_directories(bipedsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
+  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+
+file(GLOB BIPEDSIM_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(bipedsim ${BIPEDSIM_CLI_SOURCES})
+target_link_libraries(bipedsim PRIVATE bipedsim_lib CLI11::CLI11)
+
+if(BIPEDSIM_BUILD_TESTS OR BIPEDSIM_BUILD_BENCH)
+  find_package(mujoco REQUIRED)
+endif()
+
+if(BIPEDSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BIPEDSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+# Every bench/<name>.cpp is one Google Benchmark program, run by hand (never by ctest).
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(bench_source ${BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} PRIVATE bipedsim_lib mujoco::mujoco benchmark::benchmark)
+  target_compile_definitions(${bench_name} PRIVATE BIPEDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

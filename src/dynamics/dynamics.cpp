@@ -1,0 +1,251 @@
+#include "dynamics/dynamics.hpp"
+
+namespace bipedsim {
+namespace {
+
+// Motion subspace of a link's joint in link coordinates: a unit vector, so S^T x is x[axis].
+int axis(DofKind kind) {
+  switch (kind) {
+    case DofKind::hinge: return 0;
+    case DofKind::slide_x: return 1;
+    case DofKind::slide_z: return 2;
+  }
+  return 0;
+}
+
+Transform2 joint_motion(DofKind kind, double q) {
+  switch (kind) {
+    case DofKind::hinge: return Transform2::from(q, Vec2::Zero());
+    case DofKind::slide_x: return {1.0, 0.0, Vec2(q, 0.0)};
+    case DofKind::slide_z: return {1.0, 0.0, Vec2(0.0, q)};
+  }
+  return {};
+}
+
+// Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
+Vec3 world_acceleration(const Model& model) { return {0.0, 0.0, model.gravity_mps2()}; }
+
+// Link mass and centre of mass (link frame), read back from the merged spatial inertia.
+double link_mass(const Link& link) { return link.inertia(1, 1); }
+Vec2 link_com(const Link& link) {
+  const double m = link_mass(link);
+  return m > 0 ? Vec2(-link.inertia(0, 2) / m, link.inertia(0, 1) / m) : Vec2::Zero();
+}
+
+// Sums the external point forces into per-link spatial forces (link coordinates).
+void gather_external_forces(std::span<const PointForce> forces, DynamicsData& data) {
+  for (Vec3& f : data.f_ext) f.setZero();
+  for (const PointForce& pf : forces) {
+    if (pf.link < 0) continue;  // a force on the world moves nothing
+    const Vec2 f_link = data.to_world[pf.link].unrotate(pf.force_N);
+    data.f_ext[pf.link] += Vec3(moment_y(pf.position_m, f_link), f_link.x(), f_link.y());
+  }
+}
+
+}  // namespace
+
+DynamicsData::DynamicsData(const Model& model) {
+  const size_t n = model.links().size();
+  to_parent.resize(n);
+  to_world.resize(n);
+  velocity.assign(n, Vec3::Zero());
+  bias_acc.assign(n, Vec3::Zero());
+  acc.assign(n, Vec3::Zero());
+  force.assign(n, Vec3::Zero());
+  pa.assign(n, Vec3::Zero());
+  u_col.assign(n, Vec3::Zero());
+  articulated.assign(n, Mat3::Zero());
+  d.assign(n, 0.0);
+  u.assign(n, 0.0);
+  f_ext.assign(n, Vec3::Zero());
+}
+
+void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, DynamicsData& data) {
+  const auto& links = model.links();
+  const bool moving = qd.size() == static_cast<Eigen::Index>(links.size());
+  for (size_t i = 0; i < links.size(); ++i) {
+    const Link& link = links[i];
+    data.to_parent[i] = link.placement * joint_motion(link.kind, q[i]);
+    Vec3 v = Vec3::Zero();
+    if (link.parent >= 0) {
+      data.to_world[i] = data.to_world[link.parent] * data.to_parent[i];
+      v = data.to_parent[i].motion_to_child(data.velocity[link.parent]);
+    } else {
+      data.to_world[i] = data.to_parent[i];
+    }
+    if (moving) v[axis(link.kind)] += qd[i];
+    data.velocity[i] = v;
+  }
+}
+
+void inverse_dynamics(const Model& model, const VecX& q, const VecX& qd, const VecX& qdd,
+                      std::span<const PointForce> forces, VecX& tau, DynamicsData& data) {
+  forward_kinematics(model, q, qd, data);
+  gather_external_forces(forces, data);
+  const auto& links = model.links();
+  const int n = static_cast<int>(links.size());
+  for (int i = 0; i < n; ++i) {
+    const Link& link = links[i];
+    const int k = axis(link.kind);
+    const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
+    Vec3 s_qd = Vec3::Zero();
+    s_qd[k] = qd.size() == n ? qd[i] : 0.0;
+    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + cross_motion(data.velocity[i], s_qd);
+    a[k] += qdd[i];
+    data.acc[i] = a;
+    const Vec3 momentum = link.inertia * data.velocity[i];
+    data.force[i] = link.inertia * a + cross_force(data.velocity[i], momentum) - data.f_ext[i];
+  }
+  tau.resize(n);
+  for (int i = n - 1; i >= 0; --i) {
+    tau[i] = data.force[i][axis(links[i].kind)];
+    if (links[i].parent >= 0)
+      data.force[links[i].parent] += data.to_parent[i].force_to_parent(data.force[i]);
+  }
+}
+
+void bias_forces(const Model& model, const VecX& q, const VecX& qd, VecX& bias,
+                 DynamicsData& data) {
+  const VecX zero = VecX::Zero(model.nq());
+  inverse_dynamics(model, q, qd, zero, {}, bias, data);
+}
+
+void forward_dynamics(const Model& model, const VecX& q, const VecX& qd, const VecX& tau,
+                      std::span<const PointForce> forces, VecX& qdd, DynamicsData& data) {
+  forward_kinematics(model, q, qd, data);
+  gather_external_forces(forces, data);
+  const auto& links = model.links();
+  const int n = static_cast<int>(links.size());
+  // Pass 1: velocity-product accelerations and bias forces of each link alone.
+  for (int i = 0; i < n; ++i) {
+    const Link& link = links[i];
+    Vec3 s_qd = Vec3::Zero();
+    s_qd[axis(link.kind)] = qd[i];
+    data.bias_acc[i] = cross_motion(data.velocity[i], s_qd);
+    data.articulated[i] = link.inertia;
+    data.pa[i] = cross_force(data.velocity[i], link.inertia * data.velocity[i]) - data.f_ext[i];
+  }
+  // Pass 2: articulated inertias and bias forces, leaves to root.
+  for (int i = n - 1; i >= 0; --i) {
+    const Link& link = links[i];
+    const int k = axis(link.kind);
+    const Mat3& ia = data.articulated[i];
+    data.u_col[i] = ia.col(k);
+    data.d[i] = ia(k, k);
+    data.u[i] = tau[i] - data.pa[i][k];
+    if (link.parent < 0) continue;
+    const Vec3& U = data.u_col[i];
+    const Mat3 ia_reduced = ia - U * U.transpose() / data.d[i];
+    const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] / data.d[i]);
+    const Mat3 x = data.to_parent[i].motion_matrix_to_child();
+    data.articulated[link.parent] += x.transpose() * ia_reduced * x;
+    data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
+  }
+  // Pass 3: accelerations, root to leaves.
+  qdd.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Link& link = links[i];
+    const int k = axis(link.kind);
+    const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
+    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
+    qdd[i] = (data.u[i] - data.u_col[i].dot(a)) / data.d[i];
+    a[k] += qdd[i];
+    data.acc[i] = a;
+  }
+}
+
+void mass_matrix(const Model& model, const VecX& q, MatX& mass, DynamicsData& data) {
+  forward_kinematics(model, q, VecX(), data);
+  const auto& links = model.links();
+  const int n = static_cast<int>(links.size());
+  for (int i = 0; i < n; ++i) data.articulated[i] = links[i].inertia;  // composite inertias
+  for (int i = n - 1; i >= 0; --i) {
+    if (links[i].parent < 0) continue;
+    const Mat3 x = data.to_parent[i].motion_matrix_to_child();
+    data.articulated[links[i].parent] += x.transpose() * data.articulated[i] * x;
+  }
+  mass.setZero(n, n);
+  for (int i = 0; i < n; ++i) {
+    Vec3 f = data.articulated[i].col(axis(links[i].kind));
+    mass(i, i) = f[axis(links[i].kind)];
+    for (int j = i; links[j].parent >= 0;) {
+      f = data.to_parent[j].force_to_parent(f);
+      j = links[j].parent;
+      mass(i, j) = mass(j, i) = f[axis(links[j].kind)];
+    }
+  }
+}
+
+Vec2 point_position(const DynamicsData& data, int link, const Vec2& position_m) {
+  return link < 0 ? position_m : data.to_world[link].apply(position_m);
+}
+
+Vec2 point_velocity(const DynamicsData& data, int link, const Vec2& position_m) {
+  if (link < 0) return Vec2::Zero();
+  const Vec3& v = data.velocity[link];
+  return data.to_world[link].rotate(v.tail<2>() + cross_y(v[0], position_m));
+}
+
+double link_angle(const DynamicsData& data, int link) {
+  return link < 0 ? 0.0 : data.to_world[link].angle();
+}
+
+void point_jacobian(const Model& model, const DynamicsData& data, int link,
+                    const Vec2& position_m, Eigen::Matrix<double, 2, Eigen::Dynamic>& jacobian) {
+  jacobian.setZero(2, model.nq());
+  const Vec2 r = point_position(data, link, position_m);
+  for (int k = link; k >= 0; k = model.links()[k].parent) {
+    const Transform2& frame = data.to_world[k];
+    switch (model.links()[k].kind) {
+      case DofKind::hinge: jacobian.col(k) = cross_y(1.0, r - frame.origin); break;
+      case DofKind::slide_x: jacobian.col(k) = frame.rotate(Vec2(1, 0)); break;
+      case DofKind::slide_z: jacobian.col(k) = frame.rotate(Vec2(0, 1)); break;
+    }
+  }
+}
+
+Vec2 center_of_mass(const Model& model, const DynamicsData& data) {
+  Vec2 sum = Vec2::Zero();
+  double mass = 0.0;
+  for (size_t i = 0; i < model.links().size(); ++i) {
+    const Link& link = model.links()[i];
+    const double m = link_mass(link);
+    if (m <= 0) continue;
+    sum += m * data.to_world[i].apply(link_com(link));
+    mass += m;
+  }
+  return mass > 0 ? Vec2(sum / mass) : Vec2::Zero();
+}
+
+Vec2 center_of_mass_velocity(const Model& model, const DynamicsData& data) {
+  Vec2 sum = Vec2::Zero();
+  double mass = 0.0;
+  for (size_t i = 0; i < model.links().size(); ++i) {
+    const Link& link = model.links()[i];
+    const double m = link_mass(link);
+    if (m <= 0) continue;
+    sum += m * point_velocity(data, static_cast<int>(i), link_com(link));
+    mass += m;
+  }
+  return mass > 0 ? Vec2(sum / mass) : Vec2::Zero();
+}
+
+double kinetic_energy(const Model& model, const DynamicsData& data) {
+  double energy = 0.0;
+  for (size_t i = 0; i < model.links().size(); ++i)
+    energy += 0.5 * data.velocity[i].dot(model.links()[i].inertia * data.velocity[i]);
+  return energy;
+}
+
+double potential_energy(const Model& model, const DynamicsData& data) {
+  double energy = 0.0;
+  for (size_t i = 0; i < model.links().size(); ++i) {
+    const Link& link = model.links()[i];
+    const double m = link_mass(link);
+    if (m <= 0) continue;
+    energy += m * model.gravity_mps2() * data.to_world[i].apply(link_com(link)).y();
+  }
+  return energy;
+}
+
+}  // namespace bipedsim
