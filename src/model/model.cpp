@@ -79,10 +79,11 @@ void validate_joints(const ModelSpec& spec) {
     }
   }
   // Every body hangs from exactly one joint and reaches the world through its ancestors.
-  for (const Body& b : spec.bodies) {
+  for (const Body& b : spec.bodies)
     require(parent_joint_of.count(b.name) > 0, b.where,
             "body '" + b.name +
                 "' is attached by no joint (expected a joint with child '" + b.name + "')");
+  for (const Body& b : spec.bodies) {
     std::set<std::string> seen{b.name};
     std::string at = b.name;
     while (at != "world") {
