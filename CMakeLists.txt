@@ -28,6 +28,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 
 # The library: one folder a module (see ../shared/DESIGN.md); headers sit beside sources.
@@ -37,12 +38,13 @@ file(GLOB BIPEDSIM_SOURCES CONFIGURE_DEPENDS
 add_library(bipedsim_lib STATIC ${BIPEDSIM_SOURCES})
 set_target_properties(bipedsim_lib PROPERTIES OUTPUT_NAME bipedsim POSITION_INDEPENDENT_CODE ON)
 target_include_directories(bipedsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt
+target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
 
 file(GLOB BIPEDSIM_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(bipedsim ${BIPEDSIM_CLI_SOURCES})
 target_link_libraries(bipedsim PRIVATE bipedsim_lib CLI11::CLI11)
+target_compile_definitions(bipedsim PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}")
 
 if(BIPEDSIM_BUILD_TESTS OR BIPEDSIM_BUILD_BENCH)
   find_package(mujoco REQUIRED)

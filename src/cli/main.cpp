@@ -1,0 +1,283 @@
+// bipedsim: the command line. Thin: parse arguments, call the library, print.
+//
+// Exit codes: 0 ok, 2 bad input (a file, an argument; the message goes to stderr),
+// 3 the simulation diverged (the log up to the failure is kept), 1 anything else.
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "dynamics/dynamics.hpp"
+#include "model/input_error.hpp"
+#include "model/mjcf.hpp"
+#include "model/model.hpp"
+#include "report/csv.hpp"
+#include "report/json.hpp"
+#include "scenario/runner.hpp"
+#include "scenario/scenario.hpp"
+
+#ifndef BIPEDSIM_VERSION
+#define BIPEDSIM_VERSION "0.1.0"
+#endif
+
+namespace bipedsim {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitDiverged = 3;
+
+// ---------------------------------------------------------------------------------------------
+// run
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;
+};
+
+int cmd_run(const RunArgs& args) {
+  std::vector<Override> overrides;
+  for (const auto& text : args.sets) overrides.push_back(parse_override(text));
+  const Scenario scenario = load_scenario(args.scenario, overrides);
+  const std::filesystem::path out =
+      args.out.empty() ? std::filesystem::path("results") / scenario.name
+                       : std::filesystem::path(args.out);
+  const RunResult run = run_scenario(scenario, out, overrides);
+  const SimResult& sim = run.sim;
+  const double simulated = sim.end_time_s - scenario.initial.time_s;
+  std::string drift = std::isfinite(run.energy_drift_rel)
+                          ? fmt::format("{:.2e} relative", run.energy_drift_rel)
+                          : fmt::format("{:.3g} J", run.energy_max_drift_J);
+  if (sim.completed) {
+    fmt::print("{}: {} s simulated in {} steps ({} {} s) in {:.3g} s wall ({:.3g}x real time); "
+               "energy drift {}; {} rows in {}\n",
+               scenario.name, simulated, sim.steps, to_string(scenario.options.integrator),
+               scenario.options.dt_s, sim.wall_time_s,
+               sim.wall_time_s > 0 ? simulated / sim.wall_time_s : 0.0, drift, run.rows,
+               run.log_path.string());
+    if (!sim.plan.note.empty()) fmt::print("note: {}\n", sim.plan.note);
+    std::fflush(stdout);
+    return kExitOk;
+  }
+  std::fflush(stdout);
+  fmt::print(stderr, "{}: {}\n{} rows kept in {}; {} says completed: false\n", scenario.name,
+             sim.message, run.rows, run.log_path.string(), run.summary_path.string());
+  return kExitDiverged;
+}
+
+// ---------------------------------------------------------------------------------------------
+// dynamics
+
+struct DynamicsArgs {
+  std::string model;
+  std::string q, qd, tau;
+  bool json = false;
+};
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+// "1, 2.5,-3" -> numbers; empty text -> zeros of the expected size.
+VecX parse_vector(const std::string& option, const std::string& text, std::size_t size,
+                  const std::vector<std::string>& names) {
+  const SourceLocation where{option, 0, 0};
+  if (text.empty()) return VecX::Zero(static_cast<Eigen::Index>(size));
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos
+                                                                     : comma - start);
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    item = first == std::string::npos ? "" : item.substr(first, last - first + 1);
+    errno = 0;
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || errno == ERANGE)
+      throw InputError(where, fmt::format("item {} is '{}', expected a number", values.size() + 1,
+                                          item));
+    if (!std::isfinite(value))
+      throw InputError(where, fmt::format("item {} is '{}', expected a finite number",
+                                          values.size() + 1, item));
+    values.push_back(value);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != size)
+    throw InputError(where, fmt::format("expected {} comma-separated numbers ({}), got {}", size,
+                                        join_names(names), values.size()));
+  return Eigen::Map<const VecX>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+int cmd_dynamics(const DynamicsArgs& args) {
+  const Model model = load_model(args.model);
+  const int nq = model.nq();
+  const auto& names = model.coordinate_names();
+  const auto& actuated = model.actuated_coordinates();
+  const VecX q = parse_vector("--q", args.q, static_cast<std::size_t>(nq), names);
+  const VecX qd = parse_vector("--qd", args.qd, static_cast<std::size_t>(nq), names);
+  const VecX tau_actuated =
+      parse_vector("--tau", args.tau, actuated.size(), model.actuated_joint_names());
+  VecX tau = VecX::Zero(nq);
+  for (std::size_t j = 0; j < actuated.size(); ++j)
+    tau[actuated[j]] = tau_actuated[static_cast<Eigen::Index>(j)];
+
+  DynamicsData data(model);
+  MatX mass;
+  VecX bias, qdd;
+  mass_matrix(model, q, mass, data);
+  bias_forces(model, q, qd, bias, data);
+  forward_dynamics(model, q, qd, tau, {}, qdd, data);
+
+  if (args.json) {
+    Json out;
+    out["q"] = to_json(q);
+    out["qd"] = to_json(qd);
+    out["tau"] = to_json(tau_actuated);
+    out["mass_matrix"] = to_json(mass);
+    out["bias"] = to_json(bias);
+    out["qdd"] = to_json(qdd);
+    std::cout << out.dump() << "\n";
+    return kExitOk;
+  }
+
+  std::size_t width = 10;
+  for (const auto& n : names) width = std::max(width, n.size());
+  fmt::print("model {} ({} coordinates, {} actuated joints, mass {} kg, gravity {} m/s^2)\n",
+             model.name(), nq, actuated.size(), model.total_mass_kg(), model.gravity_mps2());
+  fmt::print("M(q) qdd + h(q, qd) = tau  (SI units: m, rad, s, kg, N, N*m)\n\n");
+  fmt::print("{:<{}} {:>14} {:>14} {:>14} {:>14} {:>14}\n", "coordinate", width, "q", "qd",
+             "tau", "bias h", "qdd");
+  for (int i = 0; i < nq; ++i)
+    fmt::print("{:<{}} {:>14.7g} {:>14.7g} {:>14.7g} {:>14.7g} {:>14.7g}\n",
+               names[static_cast<std::size_t>(i)], width, q[i], qd[i], tau[i], bias[i], qdd[i]);
+  fmt::print("\nmass matrix M(q), rows and columns in the order above:\n");
+  for (int r = 0; r < nq; ++r) {
+    fmt::print("{:<{}}", names[static_cast<std::size_t>(r)], width);
+    for (int c = 0; c < nq; ++c) fmt::print(" {:>11.5g}", mass(r, c));
+    fmt::print("\n");
+  }
+  fmt::print("\n(--json prints every number at full precision)\n");
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------------------
+// export mjcf
+
+struct ExportArgs {
+  std::string model;
+  std::string output;
+};
+
+int cmd_export_mjcf(const ExportArgs& args) {
+  const Model model = load_model(args.model);
+  const std::string xml = export_mjcf(model);
+  if (args.output.empty() || args.output == "-") {
+    std::cout << xml;
+    if (!xml.empty() && xml.back() != '\n') std::cout << '\n';
+  } else {
+    write_file_atomically(args.output, xml);
+  }
+  return kExitOk;
+}
+
+int main_impl(int argc, char** argv) {
+  CLI::App app{
+      "bipedsim: planar (sagittal-plane) biped simulation.\n"
+      "Units are SI and radians throughout; see the README and examples/."};
+  app.name("bipedsim");
+  app.set_version_flag("--version", std::string("bipedsim ") + BIPEDSIM_VERSION);
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok, 2 bad input (message on stderr), 3 the simulation diverged.\n"
+      "Run 'bipedsim <command> --help' for the options of a command.");
+
+  RunArgs run_args;
+  auto* run = app.add_subcommand("run", "Simulate a scenario file; write DIR/log.csv and "
+                                        "DIR/summary.json");
+  run->add_option("scenario", run_args.scenario, "Scenario file (YAML)")
+      ->required()
+      ->type_name("FILE");
+  run->add_option("--out,-o", run_args.out,
+                  "Output folder (default: results/<scenario name>, under the working folder)")
+      ->type_name("DIR");
+  run->add_option("--set", run_args.sets,
+                  "Override a scenario key before it is read, as a dotted path and a YAML\n"
+                  "value; repeatable. E.g. --set integrator.dt_s=5e-5 --set initial.q.hip_l=0.3")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);  // one KEY=VALUE per --set, so the scenario is never swallowed
+  run->footer(
+      "log.csv columns: time_s, every q by coordinate name, every qd as <name>_rate,\n"
+      "kinetic_J, potential_J, energy_J. Numbers round-trip exactly.\n"
+      "summary.json: completed, diverged, message, steps, duration_s, wall_time_s, energy drift.");
+
+  DynamicsArgs dyn_args;
+  auto* dyn = app.add_subcommand(
+      "dynamics", "Print the mass matrix, bias forces and forward-dynamics accelerations of a "
+                  "model at one state");
+  dyn->add_option("model", dyn_args.model, "Model file (YAML)")->required()->type_name("FILE");
+  dyn->add_option("--q", dyn_args.q,
+                  "Coordinates, comma-separated, in the model's coordinate order (default 0).\n"
+                  "Paper biped: x_hip,z_hip,pitch,hip_l,knee_l,ankle_l,hip_r,knee_r,ankle_r.\n"
+                  "A list starting with '-.' needs the form --q=-.5,...")
+      ->type_name("LIST");
+  dyn->add_option("--qd", dyn_args.qd, "Velocities, comma-separated, same order (default 0)")
+      ->type_name("LIST");
+  dyn->add_option("--tau", dyn_args.tau,
+                  "Torques of the actuated joints, comma-separated, in joint order\n"
+                  "(paper biped: hip_l,knee_l,ankle_l,hip_r,knee_r,ankle_r; default 0)")
+      ->type_name("LIST");
+  dyn->add_flag("--json", dyn_args.json,
+                "Print {\"q\", \"qd\", \"tau\" (as given), \"mass_matrix\" (rows), \"bias\", "
+                "\"qdd\"} at full precision");
+
+  ExportArgs export_args;
+  auto* exp = app.add_subcommand("export", "Write a model in another format");
+  exp->require_subcommand(1);
+  auto* mjcf = exp->add_subcommand("mjcf", "Write the model as MuJoCo MJCF (XML)");
+  mjcf->add_option("model", export_args.model, "Model file (YAML)")->required()->type_name("FILE");
+  mjcf->add_option("-o,--output", export_args.output, "Output file (default: standard output)")
+      ->type_name("FILE");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  if (run->parsed()) return cmd_run(run_args);
+  if (dyn->parsed()) return cmd_dynamics(dyn_args);
+  if (mjcf->parsed()) return cmd_export_mjcf(export_args);
+  return kExitInternal;
+}
+
+}  // namespace
+}  // namespace bipedsim
+
+int main(int argc, char** argv) {
+  try {
+    return bipedsim::main_impl(argc, argv);
+  } catch (const bipedsim::InputError& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return bipedsim::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return bipedsim::kExitInternal;
+  }
+}

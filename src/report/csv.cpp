@@ -1,0 +1,99 @@
+#include "report/csv.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <system_error>
+
+#include "model/input_error.hpp"
+
+namespace bipedsim {
+namespace {
+constexpr std::size_t kFlushBytes = 1 << 16;
+
+std::filesystem::path partial_name(const std::filesystem::path& path) {
+  std::filesystem::path p = path;
+  p += ".partial";
+  return p;
+}
+
+[[noreturn]] void fail(const std::string& what, const std::filesystem::path& path) {
+  throw InputError(SourceLocation{path.string(), 0, 0}, what + ": " + std::strerror(errno));
+}
+}  // namespace
+
+CsvWriter::CsvWriter(std::filesystem::path path)
+    : path_(std::move(path)), partial_path_(partial_name(path_)) {
+  file_ = std::fopen(partial_path_.c_str(), "wb");
+  if (file_ == nullptr) fail("cannot open for writing", partial_path_);
+}
+
+CsvWriter::~CsvWriter() {
+  if (file_ != nullptr) {
+    // Not committed (an exception, or the caller gave up): keep what was written, under the
+    // temporary name, so a half run is never mistaken for a whole one.
+    flush_buffer();
+    std::fclose(file_);
+  }
+}
+
+void CsvWriter::header(const std::vector<std::string>& names) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].find_first_of(",\"\n\r") != std::string::npos)
+      throw std::invalid_argument("CSV column name needs quoting: " + names[i]);
+    if (i > 0) buffer_.push_back(',');
+    buffer_.append(names[i].data(), names[i].data() + names[i].size());
+  }
+  buffer_.push_back('\n');
+  columns_ = names.size();
+}
+
+void CsvWriter::row(std::span<const double> values) {
+  if (columns_ != 0 && values.size() != columns_)
+    throw std::invalid_argument("CSV row has the wrong number of columns");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) buffer_.push_back(',');
+    fmt::format_to(std::back_inserter(buffer_), "{}", values[i]);
+  }
+  buffer_.push_back('\n');
+  ++rows_;
+  if (buffer_.size() >= kFlushBytes) flush_buffer();
+}
+
+void CsvWriter::flush_buffer() {
+  if (file_ == nullptr || buffer_.size() == 0) return;
+  const std::size_t written = std::fwrite(buffer_.data(), 1, buffer_.size(), file_);
+  const bool ok = written == buffer_.size();
+  buffer_.clear();
+  if (!ok) fail("cannot write", partial_path_);
+}
+
+void CsvWriter::commit() {
+  if (file_ == nullptr) return;
+  flush_buffer();
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (closed != 0) fail("cannot write", partial_path_);
+  std::error_code ec;
+  std::filesystem::rename(partial_path_, path_, ec);
+  if (ec)
+    throw InputError(SourceLocation{path_.string(), 0, 0}, "cannot rename from " +
+                                                               partial_path_.string() + ": " +
+                                                               ec.message());
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path partial = partial_name(path);
+  std::FILE* file = std::fopen(partial.c_str(), "wb");
+  if (file == nullptr) fail("cannot open for writing", partial);
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  const bool closed = std::fclose(file) == 0;
+  if (!wrote || !closed) fail("cannot write", partial);
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec)
+    throw InputError(SourceLocation{path.string(), 0, 0},
+                     "cannot rename from " + partial.string() + ": " + ec.message());
+}
+
+}  // namespace bipedsim

@@ -1,0 +1,20 @@
+#pragma once
+// SimState: the whole continuous state of a run as a plain value, so a run can be paused, copied
+// and replayed. Nothing a simulation needs to go on lives anywhere else.
+#include "dynamics/planar.hpp"
+
+namespace bipedsim {
+
+/// The continuous state of a simulation at one time.
+struct SimState {
+  double time_s = 0.0;
+  VecX q;   ///< generalized coordinates (the Model's coordinate order)
+  VecX qd;  ///< generalized velocities, same order as q
+  VecX z;   ///< extra continuous states (e.g. PID integrals); empty for a passive robot
+
+  SimState() = default;
+  /// A state of the given sizes, all zero, at time zero.
+  SimState(int nq, int nz) : q(VecX::Zero(nq)), qd(VecX::Zero(nq)), z(VecX::Zero(nz)) {}
+};
+
+}  // namespace bipedsim

@@ -1,0 +1,227 @@
+// Tests of the bipedsim executable (BIPEDSIM_EXECUTABLE), run as a user runs it: exit codes,
+// stdout, stderr and the files it writes.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRoot = BIPEDSIM_SOURCE_DIR;
+const std::string kBiped = (kRoot / "examples" / "models" / "paper_biped.yaml").string();
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("bipedsim_cli_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs `bipedsim <args>` (args already shell-quoted where needed) in a shell.
+Outcome run(const std::string& name, const std::string& args) {
+  const fs::path dir = temp_dir("io_" + name);
+  const fs::path out = dir / "stdout", err = dir / "stderr";
+  const std::string command = std::string("'") + BIPEDSIM_EXECUTABLE + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Outcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = slurp(out);
+  o.err = slurp(err);
+  return o;
+}
+
+TEST(Cli, DynamicsJsonAtTheStandingStateIsFreeFall) {
+  const Outcome o = run("dyn_json", "dynamics '" + kBiped + "' --q 0,0.85,0,0,0,0,0,0,0 --json");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  // exactly these keys
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  std::sort(keys.begin(), keys.end());
+  EXPECT_EQ(keys, (std::vector<std::string>{"bias", "mass_matrix", "q", "qd", "qdd", "tau"}));
+  ASSERT_EQ(j.at("q").size(), 9u);
+  ASSERT_EQ(j.at("qd").size(), 9u);
+  ASSERT_EQ(j.at("tau").size(), 6u);
+  ASSERT_EQ(j.at("bias").size(), 9u);
+  ASSERT_EQ(j.at("qdd").size(), 9u);
+  EXPECT_DOUBLE_EQ(j.at("q")[1].get<double>(), 0.85);
+  // No ground and no torques: the whole robot falls freely, without turning or bending.
+  EXPECT_NEAR(j.at("qdd")[1].get<double>(), -9.81, 1e-12);  // z_hip
+  for (int i : {0, 2, 3, 4, 5, 6, 7, 8}) EXPECT_NEAR(j.at("qdd")[i].get<double>(), 0.0, 1e-12) << i;
+  // gravity on 37 kg, as a bias force on z_hip
+  EXPECT_NEAR(j.at("bias")[1].get<double>(), 37.0 * 9.81, 1e-9);
+  const auto& m = j.at("mass_matrix");
+  ASSERT_EQ(m.size(), 9u);
+  for (std::size_t r = 0; r < 9; ++r) {
+    ASSERT_EQ(m[r].size(), 9u);
+    for (std::size_t c = 0; c < 9; ++c)
+      EXPECT_NEAR(m[r][c].get<double>(), m[c][r].get<double>(), 1e-12) << r << "," << c;
+  }
+  EXPECT_NEAR(m[0][0].get<double>(), 37.0, 1e-12);  // total mass on x_hip
+  EXPECT_NEAR(m[1][1].get<double>(), 37.0, 1e-12);
+}
+
+TEST(Cli, DynamicsTorqueMapsToActuatedCoordinates) {
+  // A torque at the left knee only, robot at a bent pose, with velocities; M qdd + h = tau.
+  const Outcome o = run("dyn_tau",
+                        "dynamics '" + kBiped +
+                            "' --q 0.1,0.9,0.2,-0.3,0.6,-0.1,0.2,0.1,0.05"
+                            " --qd 0.5,-0.2,0.3,1,-1,0.5,0,0.2,-0.3 --tau 0,12.5,0,0,0,0 --json");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_DOUBLE_EQ(j.at("tau")[1].get<double>(), 12.5);
+  // Residual of M qdd + h - tau with tau mapped to q: knee_l is q[4].
+  for (std::size_t r = 0; r < 9; ++r) {
+    double lhs = j.at("bias")[r].get<double>();
+    for (std::size_t c = 0; c < 9; ++c)
+      lhs += j.at("mass_matrix")[r][c].get<double>() * j.at("qdd")[c].get<double>();
+    EXPECT_NEAR(lhs, r == 4 ? 12.5 : 0.0, 1e-9) << r;
+  }
+}
+
+TEST(Cli, DynamicsHumanReadableNamesCoordinates) {
+  const Outcome o = run("dyn_text", "dynamics '" + kBiped + "' --q=0,0.85,0,0,0,0,0,0,0");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  for (const char* word : {"z_hip", "ankle_r", "mass matrix", "qdd", "-9.81"})
+    EXPECT_NE(o.out.find(word), std::string::npos) << word << "\n" << o.out;
+}
+
+TEST(Cli, DynamicsBadVectorExits2) {
+  const Outcome o = run("dyn_bad", "dynamics '" + kBiped + "' --q 0,0.85");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("--q"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("expected 9"), std::string::npos) << o.err;
+  const Outcome nan = run("dyn_nan", "dynamics '" + kBiped + "' --tau 0,0,nan,0,0,0");
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_NE(nan.err.find("finite"), std::string::npos) << nan.err;
+}
+
+TEST(Cli, ExportMjcfWritesXml) {
+  const Outcome o = run("mjcf_stdout", "export mjcf '" + kBiped + "'");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("<mujoco"), std::string::npos);
+  EXPECT_NE(o.out.find("</mujoco>"), std::string::npos);
+  EXPECT_NE(o.out.find("hip_l"), std::string::npos);
+  const fs::path dir = temp_dir("mjcf_file");
+  const Outcome f = run("mjcf_file", "export mjcf '" + kBiped + "' -o '" +
+                                         (dir / "biped.xml").string() + "'");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_TRUE(f.out.empty());
+  EXPECT_EQ(slurp(dir / "biped.xml"), o.out);
+}
+
+TEST(Cli, BadModelExits2WithFileAndLine) {
+  const fs::path dir = temp_dir("bad_model");
+  std::ofstream(dir / "bad.yaml") << "name: bad\nbodies:\n  - name: a\n    mass_kg: -1\n";
+  const Outcome o = run("bad_model", "dynamics '" + (dir / "bad.yaml").string() + "'");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find((dir / "bad.yaml").string() + ":"), std::string::npos) << o.err;
+}
+
+TEST(Cli, BadScenarioExits2WithFileLineMessage) {
+  const std::string file = (kRoot / "tests" / "data" / "scenarios" / "unknown_key.yaml").string();
+  const fs::path out = temp_dir("bad_scenario");
+  const Outcome o = run("bad_scenario", "run '" + file + "' --out '" + out.string() + "'");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find(file + ":4:1:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("duraton_s"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(out / "log.csv"));
+}
+
+TEST(Cli, BadSetPathExits2NamingIt) {
+  const std::string file = (kRoot / "tests" / "data" / "scenarios" / "short_pendulum.yaml").string();
+  const Outcome o = run("bad_set", "run '" + file + "' --out '" + temp_dir("bad_set").string() +
+                                       "' --set integrator.dtt=1e-4");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("integrator.dtt"), std::string::npos) << o.err;
+}
+
+TEST(Cli, ParseErrorsExit2AndHelpExits0) {
+  EXPECT_EQ(run("no_args", "").exit_code, 2);
+  EXPECT_EQ(run("bad_cmd", "fly").exit_code, 2);
+  EXPECT_EQ(run("no_scenario", "run").exit_code, 2);
+  EXPECT_EQ(run("bad_option", "dynamics '" + kBiped + "' --frobnicate").exit_code, 2);
+  const Outcome help = run("help", "--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* word : {"run", "dynamics", "export"})
+    EXPECT_NE(help.out.find(word), std::string::npos) << help.out;
+  const Outcome run_help = run("run_help", "run --help");
+  EXPECT_EQ(run_help.exit_code, 0);
+  EXPECT_NE(run_help.out.find("--set"), std::string::npos);
+  const Outcome version = run("version", "--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("bipedsim"), std::string::npos);
+}
+
+TEST(Cli, RunWritesLogAndSummary) {
+  const fs::path out = temp_dir("run");
+  const std::string file =
+      (kRoot / "examples" / "scenarios" / "triple_pendulum.yaml").string();
+  // --set before and after the scenario: each takes exactly one KEY=VALUE.
+  const Outcome o = run("run", "run --set duration_s=1 '" + file + "' --out '" + out.string() +
+                                   "' --set integrator.dt_s=5e-4");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("triple_pendulum"), std::string::npos) << o.out;
+  ASSERT_TRUE(fs::exists(out / "log.csv"));
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  std::ifstream log(out / "log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_EQ(header,
+            "time_s,hinge_1,hinge_2,hinge_3,hinge_1_rate,hinge_2_rate,hinge_3_rate,kinetic_J,"
+            "potential_J,energy_J");
+  int rows = 0;
+  for (std::string line; std::getline(log, line);) ++rows;
+  EXPECT_EQ(rows, 201);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j.at("completed"), true);
+  EXPECT_EQ(j.at("steps"), 2000);
+}
+
+TEST(Cli, RunDefaultsToResultsFolderUnderTheWorkingDirectory) {
+  const fs::path cwd = temp_dir("default_out");
+  const std::string file = (kRoot / "tests" / "data" / "scenarios" / "short_pendulum.yaml").string();
+  const std::string command = "cd '" + cwd.string() + "' && '" + BIPEDSIM_EXECUTABLE + "' run '" +
+                              file + "' >/dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_TRUE(fs::exists(cwd / "results" / "short_pendulum" / "log.csv"));
+  EXPECT_TRUE(fs::exists(cwd / "results" / "short_pendulum" / "summary.json"));
+}
+
+TEST(Cli, DivergedRunExits3AndKeepsTheLog) {
+  const fs::path out = temp_dir("diverged");
+  const std::string file = (kRoot / "tests" / "data" / "scenarios" / "diverging.yaml").string();
+  const Outcome o = run("diverged", "run '" + file + "' --out '" + out.string() + "'");
+  EXPECT_EQ(o.exit_code, 3) << o.out << o.err;
+  EXPECT_NE(o.err.find("diverged at t = "), std::string::npos) << o.err;
+  EXPECT_TRUE(fs::exists(out / "log.csv"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j.at("completed"), false);
+}
+
+}  // namespace
