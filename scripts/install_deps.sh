@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package bipedsim needs to build, test and report. Run as root.
+set -euo pipefail
+packages=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
+  libsundials-dev libnlopt-cxx-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libqhull-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  apt-get update
+  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The main job: install, build, and run the paper's scenario, writing results/<name>/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+BUILD_TARGET=bipedsim bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release
+scenario=${1:-examples/scenarios/paper_biped_swing.yaml}
+name=$(basename "$scenario" .yaml)
+./build/bipedsim run "$scenario" --out "results/$name"
+echo "results in results/$name/"
