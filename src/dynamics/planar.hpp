@@ -80,13 +80,14 @@ struct Transform2 {
     const Vec2 force = unrotate(f.tail<2>());
     return {f[0] - moment_y(origin, f.tail<2>()), force.x(), force.y()};
   }
-  /// The 3x3 matrix of motion_to_child (B X A), for transforming articulated inertias.
+  /// The 3x3 matrix of motion_to_child (B X A), for transforming articulated inertias:
+  /// [[1, 0, 0], [R^T (o_z, -o_x), R^T]].
   Mat3 motion_matrix_to_child() const {
+    const Vec2 shift = unrotate(Vec2(origin.y(), -origin.x()));
     Mat3 x;
-    // columns: images of unit motions (1,0,0), (0,1,0), (0,0,1)
-    x.col(0) = motion_to_child(Vec3(1, 0, 0));
-    x.col(1) = motion_to_child(Vec3(0, 1, 0));
-    x.col(2) = motion_to_child(Vec3(0, 0, 1));
+    x << 1.0, 0.0, 0.0,
+         shift.x(), c, -s,
+         shift.y(), s, c;
     return x;
   }
 };
