@@ -16,6 +16,15 @@
 namespace bipedsim {
 namespace {
 
+SimOptions sim_options(double duration_s, double dt_s, IntegratorKind kind, double rate_hz) {
+  SimOptions o;
+  o.duration_s = duration_s;
+  o.dt_s = dt_s;
+  o.integrator = kind;
+  o.output_rate_hz = rate_hz;
+  return o;
+}
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kG = 9.81;
 
@@ -36,7 +45,7 @@ double measured_period(const Model& model, double amplitude, double duration, do
   SimState state(model.nq(), 0);
   state.q[0] = amplitude;
   std::vector<double> t, x;
-  SimOptions options{duration, dt, kind, 1.0 / dt};
+  SimOptions options = sim_options(duration, dt, kind, 1.0 / dt);
   const SimResult result = simulate(system, state, options, [&](const SimState& s) {
     t.push_back(s.time_s);
     x.push_back(s.q[0]);
@@ -117,7 +126,7 @@ EnergyTrace energy_trace(const Model& model, SimState state, double duration, do
   DynamicsData data(model);
   EnergyTrace trace;
   bool first = true;
-  SimOptions options{duration, dt, kind, 100.0};
+  SimOptions options = sim_options(duration, dt, kind, 100.0);
   const SimResult result = simulate(system, state, options, [&](const SimState& s) {
     forward_kinematics(model, s.q, s.qd, data);
     const double kinetic = kinetic_energy(model, data);
@@ -255,20 +264,20 @@ TEST(Energy, SemiImplicitEulerStaysBounded) {
 // The run loop
 
 TEST(StepPlan, RoundsDurationAndOutputToWholeSteps) {
-  StepPlan exact = plan_steps({2.0, 1e-4, IntegratorKind::rk4, 200.0});
+  StepPlan exact = plan_steps(sim_options(2.0, 1e-4, IntegratorKind::rk4, 200.0));
   EXPECT_EQ(exact.steps, 20000);
   EXPECT_EQ(exact.steps_per_output, 50);
   EXPECT_TRUE(exact.note.empty()) << exact.note;
-  StepPlan rounded = plan_steps({0.10004, 1e-4, IntegratorKind::rk4, 300.0});
+  StepPlan rounded = plan_steps(sim_options(0.10004, 1e-4, IntegratorKind::rk4, 300.0));
   EXPECT_EQ(rounded.steps, 1000);
   EXPECT_DOUBLE_EQ(rounded.duration_s, 0.1);
   EXPECT_EQ(rounded.steps_per_output, 33);
   EXPECT_NE(rounded.note.find("duration rounded"), std::string::npos) << rounded.note;
   EXPECT_NE(rounded.note.find("output rate rounded"), std::string::npos) << rounded.note;
-  EXPECT_THROW(plan_steps({1.0, 0.0, IntegratorKind::rk4, 100.0}), InputError);
-  EXPECT_THROW(plan_steps({1.0, NAN, IntegratorKind::rk4, 100.0}), InputError);
-  EXPECT_THROW(plan_steps({1e-6, 1e-3, IntegratorKind::rk4, 100.0}), InputError);
-  EXPECT_THROW(plan_steps({1.0, 1e-3, IntegratorKind::rk4, -1.0}), InputError);
+  EXPECT_THROW(plan_steps(sim_options(1.0, 0.0, IntegratorKind::rk4, 100.0)), InputError);
+  EXPECT_THROW(plan_steps(sim_options(1.0, NAN, IntegratorKind::rk4, 100.0)), InputError);
+  EXPECT_THROW(plan_steps(sim_options(1e-6, 1e-3, IntegratorKind::rk4, 100.0)), InputError);
+  EXPECT_THROW(plan_steps(sim_options(1.0, 1e-3, IntegratorKind::rk4, -1.0)), InputError);
 }
 
 TEST(StepPlan, SamplesAtTheOutputRateIncludingStartAndEnd) {
@@ -277,7 +286,7 @@ TEST(StepPlan, SamplesAtTheOutputRateIncludingStartAndEnd) {
   SimState state(1, 0);
   state.q[0] = 0.1;
   std::vector<double> times;
-  const SimResult r = simulate(system, state, {1.0, 1e-3, IntegratorKind::rk4, 100.0},
+  const SimResult r = simulate(system, state, sim_options(1.0, 1e-3, IntegratorKind::rk4, 100.0),
                                [&](const SimState& s) { times.push_back(s.time_s); });
   ASSERT_TRUE(r.completed);
   EXPECT_EQ(r.steps, 1000);
@@ -294,7 +303,8 @@ TEST(IntegratorKind, ParsesNames) {
   EXPECT_EQ(to_string(IntegratorKind::rk4), "rk4");
   EXPECT_EQ(to_string(IntegratorKind::semi_implicit_euler), "semi_implicit_euler");
   EXPECT_THROW(parse_integrator_kind("euler"), InputError);
-  EXPECT_THROW(parse_integrator_kind("cvode"), InputError);
+  EXPECT_EQ(parse_integrator_kind("cvode"), IntegratorKind::cvode);
+  EXPECT_EQ(to_string(IntegratorKind::cvode), "cvode");
 }
 
 // a' = -a; b'' = 1e4 b^3 blows up in finite time (about 0.014 s from b = 1).
@@ -313,7 +323,7 @@ TEST(Divergence, StopsNamesCoordinateAndTimeAndKeepsTheLog) {
   SimState state(2, 0);
   state.q << 1.0, 1.0;
   std::vector<SimState> log;
-  const SimResult r = simulate(system, state, {1.0, 1e-4, IntegratorKind::rk4, 1000.0},
+  const SimResult r = simulate(system, state, sim_options(1.0, 1e-4, IntegratorKind::rk4, 1000.0),
                                [&](const SimState& s) { log.push_back(s); });
   EXPECT_FALSE(r.completed);
   EXPECT_TRUE(r.diverged);
@@ -335,7 +345,7 @@ TEST(Divergence, NonFiniteInitialStateIsAnInputError) {
   ExplodingSystem system;
   SimState state(2, 0);
   state.q[0] = NAN;
-  EXPECT_THROW(simulate(system, state, {1.0, 1e-3, IntegratorKind::rk4, 10.0}, nullptr),
+  EXPECT_THROW(simulate(system, state, sim_options(1.0, 1e-3, IntegratorKind::rk4, 10.0), nullptr),
                InputError);
 }
 
@@ -344,11 +354,11 @@ TEST(Replay, PausingAndResumingACopyGivesTheSameBits) {
   PassiveSystem system(model);
   const SimState start = biped_state(model, true);
   SimState whole = start;
-  simulate(system, whole, {0.2, 1e-4, IntegratorKind::rk4, 10.0}, nullptr);
+  simulate(system, whole, sim_options(0.2, 1e-4, IntegratorKind::rk4, 10.0), nullptr);
   SimState half = start;
-  simulate(system, half, {0.1, 1e-4, IntegratorKind::rk4, 10.0}, nullptr);
+  simulate(system, half, sim_options(0.1, 1e-4, IntegratorKind::rk4, 10.0), nullptr);
   SimState copy = half;  // a paused run is a value: copy it and go on
-  simulate(system, copy, {0.1, 1e-4, IntegratorKind::rk4, 10.0}, nullptr);
+  simulate(system, copy, sim_options(0.1, 1e-4, IntegratorKind::rk4, 10.0), nullptr);
   EXPECT_EQ(copy.q, whole.q);
   EXPECT_EQ(copy.qd, whole.qd);
   EXPECT_DOUBLE_EQ(copy.time_s, whole.time_s);

@@ -10,6 +10,8 @@ std::string_view to_string(IntegratorKind kind) {
       return "semi_implicit_euler";
     case IntegratorKind::rk4:
       return "rk4";
+    case IntegratorKind::cvode:
+      return "cvode";
   }
   return "unknown";
 }
@@ -17,10 +19,9 @@ std::string_view to_string(IntegratorKind kind) {
 IntegratorKind parse_integrator_kind(std::string_view name) {
   if (name == "semi_implicit_euler") return IntegratorKind::semi_implicit_euler;
   if (name == "rk4") return IntegratorKind::rk4;
-  if (name == "cvode")
-    throw InputError("integrator 'cvode' is not available yet; expected semi_implicit_euler or rk4");
+  if (name == "cvode") return IntegratorKind::cvode;
   throw InputError("unknown integrator '" + std::string(name) +
-                   "'; expected semi_implicit_euler or rk4");
+                   "'; expected semi_implicit_euler, rk4 or cvode");
 }
 
 FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
@@ -38,6 +39,8 @@ void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
     case IntegratorKind::rk4:
       step_rk4(system, state, dt);
       return;
+    case IntegratorKind::cvode:
+      break;  // not a fixed-step method: simulate() runs CvodeIntegrator instead
   }
 }
 
@@ -56,6 +59,7 @@ void FixedStepIntegrator::step_rk4(System& system, SimState& state, double dt) {
 
   // Stage 1 at x.
   system.derivatives(t, state, a1_, zd1_);
+  stage_.mode = state.mode;  // the discrete state holds through the step (same size: no allocation)
 
   // Stage 2 at x + h/2 k1.
   stage_.time_s = t + h2;

@@ -8,13 +8,14 @@
 
 namespace bipedsim {
 
-/// The integrators a scenario can name. (The variable-step stiff "cvode" comes later.)
+/// The integrators a scenario can name.
 enum class IntegratorKind {
   semi_implicit_euler,  ///< symplectic Euler: qd += dt qdd; q += dt qd_new; z += dt zdot
   rk4,                  ///< classic fourth-order Runge-Kutta on (q, qd, z)
+  cvode,                ///< SUNDIALS CVODE, variable-step BDF with root finding (stiff contact)
 };
 
-/// The name a scenario file uses: "semi_implicit_euler" or "rk4".
+/// The name a scenario file uses: "semi_implicit_euler", "rk4" or "cvode".
 std::string_view to_string(IntegratorKind kind);
 /// Parses a name as written by to_string. Throws InputError (without location) listing the valid
 /// names when the name is unknown.

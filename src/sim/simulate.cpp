@@ -10,7 +10,10 @@
 namespace bipedsim {
 
 StepPlan plan_steps(const SimOptions& options) {
-  const double dt = options.dt_s;
+  // CVODE picks its own steps; its grid is the output interval.
+  const double dt = options.integrator == IntegratorKind::cvode && options.output_rate_hz > 0
+                        ? 1.0 / options.output_rate_hz
+                        : options.dt_s;
   if (!std::isfinite(dt) || dt <= 0.0)
     throw InputError(fmt::format("time step dt_s must be a positive number, got {}", dt));
   if (!std::isfinite(options.duration_s) || options.duration_s <= 0.0)
@@ -26,6 +29,7 @@ StepPlan plan_steps(const SimOptions& options) {
   if (ratio > 1e15) throw InputError("duration_s / dt_s is too many steps");
 
   StepPlan plan;
+  plan.dt_s = dt;
   plan.steps = std::llround(ratio);
   plan.duration_s = static_cast<double>(plan.steps) * dt;
   const double per_output = 1.0 / (options.output_rate_hz * dt);
@@ -53,84 +57,324 @@ int first_bad(const VecX& v) {
   return -1;
 }
 
+/// What is wrong with a state, "" when it is finite.
+std::string describe_non_finite(const System& system, const SimState& state) {
+  int bad = first_bad(state.q);
+  if (bad >= 0) return fmt::format("coordinate '{}' = {}", system.coordinate_name(bad), state.q[bad]);
+  if ((bad = first_bad(state.qd)) >= 0)
+    return fmt::format("velocity of '{}' = {}", system.coordinate_name(bad), state.qd[bad]);
+  if ((bad = first_bad(state.z)) >= 0)
+    return fmt::format("state '{}' = {}", system.extra_state_name(bad), state.z[bad]);
+  return {};
+}
+
+// A guard counts as already past its crossing only beyond this (m or the guard's unit): a state
+// located at a crossing sits within round-off of zero and must not fire the opposite event.
+constexpr double kGuardTolerance = 1e-12;
+
+void copy_state(const SimState& from, SimState& to) {
+  to.time_s = from.time_s;
+  to.q = from.q;
+  to.qd = from.qd;
+  to.z = from.z;
+  to.mode = from.mode;
+}
+
+/// The hybrid machinery shared by both integrator families: guard values, applying events,
+/// and the guards that are already past their crossing.
+class EventKeeper {
+ public:
+  EventKeeper(System& system, SimResult& result, const EventSink& sink)
+      : system_(system), result_(result), sink_(sink), g_(system.num_guards()) {}
+
+  int guards() const { return static_cast<int>(g_.size()); }
+  std::span<double> values(const SimState& s) {
+    system_.guards(s, g_);
+    return g_;
+  }
+
+  void apply(int guard, int direction, SimState& state) {
+    system_.apply_guard(guard, state);
+    ++result_.guard_events;
+    if (sink_) sink_(GuardEvent{state.time_s, guard, direction}, state);
+  }
+
+  void scheduled(double time_s, SimState& state) {
+    system_.apply_events_at(time_s, state);
+    ++result_.scheduled_events;
+  }
+
+  /// Applies every guard already past its crossing in this state (simultaneous crossings, such
+  /// as a flat foot's heel and toe). Returns how many it applied.
+  int apply_violated(SimState& state) {
+    int applied = 0;
+    for (int pass = 0; pass < guards() + 1; ++pass) {
+      const auto g = values(state);
+      int found = -1, direction = 0;
+      for (int i = 0; i < guards(); ++i) {
+        const int d = system_.guard_direction(i, state);
+        if (d != 0 && d * g[i] > kGuardTolerance) {
+          found = i;
+          direction = d;
+          break;
+        }
+      }
+      if (found < 0) break;
+      apply(found, direction, state);
+      ++applied;
+    }
+    return applied;
+  }
+
+ private:
+  System& system_;
+  SimResult& result_;
+  const EventSink& sink_;
+  std::vector<double> g_;
+};
+
+/// Fixed-step integration with located events. Scratch is sized once.
+class FixedStepper {
+ public:
+  FixedStepper(System& system, const SimOptions& options, EventKeeper& keeper,
+               const SimState& like)
+      : system_(system), options_(options), keeper_(keeper),
+        integrator_(options.integrator, system.nq(), system.nz()),
+        start_(like), trial_(like), g0_(keeper.guards()) {}
+
+  /// Advances `state` to exactly t_target, stopping at scheduled events and guard crossings on
+  /// the way. Returns "" or what went wrong.
+  /// A step not cut by any event has length exactly `dt` (not t_target - t, which rounds
+  /// differently), so a run paused and resumed gives the same bits as one run.
+  std::string advance(SimState& state, double t_target, double dt) {
+    int events = 0;
+    const double t_begin = state.time_s;
+    while (true) {
+      events += keeper_.apply_violated(state);
+      const double t_event = system_.next_event_time(state.time_s);
+      const double t_stop = std::min(t_target, t_event);
+      const bool whole_step = t_stop == t_target && state.time_s == t_begin;
+      const double h = whole_step ? dt : t_stop - state.time_s;
+      if (h > 1e-15 * std::max(1.0, std::abs(t_stop))) {
+        copy_state(state, start_);
+        integrator_.step(system_, state, h);
+        state.time_s = t_stop;
+        int guard = -1, direction = 0;
+        double tau = h;
+        if (keeper_.guards() > 0 && locate(state, h, guard, direction, tau)) {
+          // state now holds the step from start_ to tau, just past the crossing.
+          keeper_.apply(guard, direction, state);
+          if (++events > options_.max_events_per_step)
+            return fmt::format("more than {} contact events within one step at t = {:.9g} s "
+                               "(events pile up: a Zeno run)",
+                               options_.max_events_per_step, state.time_s);
+          continue;
+        }
+      } else {
+        state.time_s = t_stop;
+      }
+      if (t_stop == t_event) {
+        keeper_.scheduled(t_event, state);
+        continue;
+      }
+      system_.after_step(state);
+      return {};
+    }
+  }
+
+ private:
+  // After a step of length h from start_ to `state`: if a guard crossed, finds the earliest
+  // crossing, leaves `state` integrated from start_ to just past it and returns true.
+  bool locate(SimState& state, double h, int& guard, int& direction, double& tau) {
+    {
+      const auto g0 = keeper_.values(start_);
+      std::copy(g0.begin(), g0.end(), g0_.begin());
+    }
+    double upper = h;  // the crossing we look for lies in (0, upper]
+    bool found_any = false;
+    for (int round = 0; round < keeper_.guards() + 1; ++round) {
+      // The violated guard with the earliest linear estimate of its crossing in (0, upper].
+      const auto g1 = keeper_.values(state);
+      int best = -1;
+      double best_theta = 2.0;
+      for (int i = 0; i < keeper_.guards(); ++i) {
+        const int d = system_.guard_direction(i, start_);
+        if (d == 0 || d * g1[i] <= kGuardTolerance) continue;
+        const double v0 = d * g0_[i], v1 = d * g1[i];
+        const double theta = v0 < v1 ? std::clamp(-v0 / (v1 - v0), 0.0, 1.0) : 0.0;
+        if (theta < best_theta) {
+          best_theta = theta;
+          best = i;
+        }
+      }
+      if (best < 0) return found_any;
+      found_any = true;
+      guard = best;
+      direction = system_.guard_direction(best, start_);
+      upper = refine(best, direction, upper, state);
+      tau = upper;
+      // `state` is at tau; another guard still violated there crossed earlier: look again.
+    }
+    return found_any;
+  }
+
+  // Illinois regula falsi on v(t) = d g(t) over (0, b]: v(0) <= tol < v(b). Leaves `state` at
+  // the violated end of the final bracket and returns its time offset.
+  double refine(int guard, int d, double b, SimState& state) {
+    double a = 0.0, va = d * g0_[guard];
+    auto value_at = [&](double t, SimState& s) {
+      copy_state(start_, s);
+      integrator_.step(system_, s, t);
+      s.time_s = start_.time_s + t;
+      return d * keeper_.values(s)[guard];
+    };
+    double vb = value_at(b, state);
+    int side = 0;
+    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9); ++iter) {
+      double t = (a * vb - b * va) / (vb - va);
+      if (!(t > a && t < b)) t = 0.5 * (a + b);
+      const double v = value_at(t, trial_);
+      if (v > kGuardTolerance) {
+        b = t;
+        vb = v;
+        copy_state(trial_, state);
+        if (side == +1) va *= 0.5;
+        side = +1;
+      } else {
+        a = t;
+        va = v;
+        if (side == -1) vb *= 0.5;
+        side = -1;
+      }
+    }
+    return b;
+  }
+
+  System& system_;
+  const SimOptions& options_;
+  EventKeeper& keeper_;
+  FixedStepIntegrator integrator_;
+  SimState start_, trial_;
+  std::vector<double> g0_;
+};
+
 }  // namespace
 
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
-                   const LogSink& sink) {
+                   const LogSink& sink, const EventSink& events) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimResult result;
   result.plan = plan_steps(options);
   const StepPlan& plan = result.plan;
-  const int nq = system.nq(), nz = system.nz();
-  if (state.q.size() != nq || state.qd.size() != nq || state.z.size() != nz)
-    throw InputError(fmt::format("initial state has sizes q {}, qd {}, z {}; the system needs "
-                                 "q {}, qd {}, z {}",
-                                 state.q.size(), state.qd.size(), state.z.size(), nq, nq, nz));
+  const int nq = system.nq(), nz = system.nz(), nmode = system.nmode();
+  if (state.q.size() != nq || state.qd.size() != nq || state.z.size() != nz ||
+      static_cast<int>(state.mode.size()) != nmode)
+    throw InputError(fmt::format("initial state has sizes q {}, qd {}, z {}, mode {}; the "
+                                 "system needs q {}, qd {}, z {}, mode {}",
+                                 state.q.size(), state.qd.size(), state.z.size(),
+                                 state.mode.size(), nq, nq, nz, nmode));
+  if (!describe_non_finite(system, state).empty())
+    throw InputError("initial state is not finite: " + describe_non_finite(system, state));
 
-  FixedStepIntegrator integrator(options.integrator, nq, nz);
   const double t0 = state.time_s;
-  const double dt = options.dt_s;
+  const double dt = plan.dt_s;
   SimState last_good = state;  // sized once; copies below do not allocate
   auto emit = [&](const SimState& s) {
     if (sink) sink(s);
     ++result.samples;
   };
-
-  auto finish_wall = [&] {
+  auto finish = [&] {
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return result;
+  };
+  auto stop_diverged = [&](const std::string& what, double when, bool last_emitted) {
+    if (!last_emitted) emit(last_good);
+    copy_state(last_good, state);
+    result.diverged = true;
+    result.end_time_s = last_good.time_s;
+    result.message = fmt::format(
+        "diverged at t = {:.6g} s: {}; the log stops at the last finite state, t = {:.6g} s",
+        when, what, last_good.time_s);
   };
 
-  // A bad initial state is an input problem, not a divergence.
-  for (const auto* part : {&state.q, &state.qd, &state.z})
-    if (first_bad(*part) >= 0) throw InputError("initial state is not finite");
-
+  EventKeeper keeper(system, result, events);
   emit(state);
   bool last_emitted = true;
-  for (long long i = 1; i <= plan.steps; ++i) {
-    last_good.time_s = state.time_s;
-    last_good.q = state.q;
-    last_good.qd = state.qd;
-    last_good.z = state.z;
-    integrator.step(system, state, dt);
-    // Time from the step count, not accumulated: no drift, and the end time is exact.
-    state.time_s = t0 + static_cast<double>(i) * dt;
-    result.steps = i;
 
-    int bad = first_bad(state.q);
-    std::string what;
-    if (bad >= 0) {
-      what = fmt::format("coordinate '{}' = {}", system.coordinate_name(bad), state.q[bad]);
-    } else if ((bad = first_bad(state.qd)) >= 0) {
-      what = fmt::format("velocity of '{}' = {}", system.coordinate_name(bad), state.qd[bad]);
-    } else if ((bad = first_bad(state.z)) >= 0) {
-      what = fmt::format("state '{}' = {}", system.extra_state_name(bad), state.z[bad]);
+  if (options.integrator == IntegratorKind::cvode) {
+    CvodeIntegrator cvode(system, state, options.cvode);
+    // Contacts present at the start are the caller's to set; crossings from here on are ours.
+    if (keeper.apply_violated(state) > 0) cvode.reset(state);
+    for (long long k = 1; k <= plan.steps; ++k) {
+      const double t_sample = t0 + static_cast<double>(k) * dt;
+      copy_state(state, last_good);
+      int events_here = 0;
+      std::string what;
+      while (state.time_s < t_sample) {
+        const double t_event = system.next_event_time(state.time_s);
+        const double t_stop = std::min(t_sample, t_event);
+        const auto advance = cvode.advance(state, t_stop);
+        if (!advance.ok) {
+          what = advance.error;
+          break;
+        }
+        if (!(what = describe_non_finite(system, state)).empty()) break;
+        bool changed = false;
+        if (advance.guard_crossed) {
+          for (int g : cvode.crossed_guards())
+            keeper.apply(g, system.guard_direction(g, state), state);
+          events_here += static_cast<int>(cvode.crossed_guards().size());
+          changed = true;
+        } else if (state.time_s == t_event) {
+          keeper.scheduled(t_event, state);
+          changed = true;
+        }
+        if (system.after_step(state)) changed = true;
+        if (changed) {
+          events_here += keeper.apply_violated(state);
+          cvode.reset(state);
+        }
+        if (events_here > options.max_events_per_step) {
+          what = fmt::format("more than {} contact events within one output interval "
+                             "(events pile up: a Zeno run)", options.max_events_per_step);
+          break;
+        }
+      }
+      result.steps = cvode.steps();
+      if (!what.empty()) {
+        stop_diverged(what, state.time_s, last_emitted);
+        return finish();
+      }
+      state.time_s = t_sample;
+      emit(state);
+      last_emitted = true;
     }
-    if (!what.empty()) {
-      if (!last_emitted) emit(last_good);
-      state.time_s = last_good.time_s;
-      state.q = last_good.q;
-      state.qd = last_good.qd;
-      state.z = last_good.z;
-      result.diverged = true;
-      result.end_time_s = last_good.time_s;
-      result.message = fmt::format(
-          "diverged at t = {:.6g} s (step {}): {}; the log stops at the last finite state, "
-          "t = {:.6g} s",
-          t0 + static_cast<double>(i) * dt, i, what, last_good.time_s);
-      finish_wall();
-      return result;
+  } else {
+    FixedStepper stepper(system, options, keeper, state);
+    keeper.apply_violated(state);
+    for (long long i = 1; i <= plan.steps; ++i) {
+      copy_state(state, last_good);
+      // Time from the step count, not accumulated: no drift, and the end time is exact.
+      const double t_next = t0 + static_cast<double>(i) * dt;
+      std::string what = stepper.advance(state, t_next, dt);
+      result.steps = i;
+      if (what.empty()) what = describe_non_finite(system, state);
+      if (!what.empty()) {
+        stop_diverged(fmt::format("(step {}) {}", i, what), t_next, last_emitted);
+        return finish();
+      }
+      last_emitted = (i % plan.steps_per_output == 0) || i == plan.steps;
+      if (last_emitted) emit(state);
     }
-
-    last_emitted = (i % plan.steps_per_output == 0) || i == plan.steps;
-    if (last_emitted) emit(state);
   }
   result.completed = true;
   result.end_time_s = state.time_s;
-  result.message = fmt::format("completed {} steps to t = {:.6g} s", plan.steps, state.time_s);
+  result.message = fmt::format("completed to t = {:.6g} s ({} {} steps, {} contact events)",
+                               state.time_s, result.steps, to_string(options.integrator),
+                               result.guard_events);
   if (!plan.note.empty()) result.message += " (" + plan.note + ")";
-  finish_wall();
-  return result;
+  return finish();
 }
 
 }  // namespace bipedsim

@@ -1,28 +1,41 @@
 #pragma once
-// The run loop: integrate a System with a fixed step for a duration, hand the state to a log sink
-// at the output rate, and stop with a clear message if the state stops being finite.
+// The run loop: integrate a hybrid System for a duration, hand the state to a log sink at the
+// output rate, stop exactly at every guard crossing and scheduled event, and stop with a clear
+// message if the state stops being finite.
+//
+// Events are located in time, not noticed at the next step: with CVODE by its root finding;
+// with the fixed-step integrators by re-integrating the step from its start to the crossing
+// (Illinois regula falsi on the guard, to 1e-12 of the step), applying the event there, and
+// integrating the rest of the step. The output grid stays aligned either way.
 #include <functional>
 #include <string>
 
+#include "sim/cvode_integrator.hpp"
 #include "sim/integrator.hpp"
 
 namespace bipedsim {
 
-/// How to run. The duration and the output interval are made whole numbers of steps (rounded);
-/// the result says what was actually used.
+/// How to run. For the fixed-step integrators the duration and the output interval are made
+/// whole numbers of steps (rounded); the result says what was actually used. CVODE chooses its
+/// own steps (dt_s is then only the output grid's unit, see plan_steps).
 struct SimOptions {
   double duration_s = 1.0;
   double dt_s = 1e-4;
   IntegratorKind integrator = IntegratorKind::rk4;
   double output_rate_hz = 100.0;
+  CvodeOptions cvode;
+  /// More guard events than this within one step (or one output interval with CVODE) is taken
+  /// as a Zeno run (events piling up) and stops the run.
+  int max_events_per_step = 10000;
 };
 
 /// The step counts implied by SimOptions: steps = round(duration / dt) and an output sample every
 /// round(1 / (rate dt)) steps (at least 1). Throws InputError for non-positive or non-finite
-/// values, or a duration shorter than one step.
+/// values, or a duration shorter than one step. For CVODE, dt is the output interval.
 struct StepPlan {
   long long steps = 0;
   long long steps_per_output = 1;
+  double dt_s = 0.0;           ///< the grid step (CVODE: the output interval)
   double duration_s = 0.0;     ///< steps * dt: the duration actually simulated
   double output_rate_hz = 0.0; ///< 1 / (steps_per_output * dt): the rate actually logged
   std::string note;            ///< says what was rounded, empty when nothing was
@@ -32,9 +45,11 @@ StepPlan plan_steps(const SimOptions& options);
 /// What a run did.
 struct SimResult {
   bool completed = false;  ///< reached the end time
-  bool diverged = false;   ///< stopped because the state was no longer finite
-  long long steps = 0;     ///< steps taken (the step that diverged included)
+  bool diverged = false;   ///< stopped because the state was no longer finite (or CVODE failed)
+  long long steps = 0;     ///< steps taken (fixed step: grid steps; CVODE: its internal steps)
   long long samples = 0;   ///< states handed to the log sink
+  long long guard_events = 0;      ///< guard crossings applied
+  long long scheduled_events = 0;  ///< scheduled event times reached
   double end_time_s = 0.0; ///< time of the last finite state
   double wall_time_s = 0.0;
   StepPlan plan;
@@ -46,10 +61,19 @@ struct SimResult {
 /// state, if that was not a sample already.
 using LogSink = std::function<void(const SimState&)>;
 
+/// One guard crossing, as applied: its time, which guard, and the direction it crossed in
+/// (-1 downward, +1 upward); `state` is the state just after the event was applied.
+struct GuardEvent {
+  double time_s = 0.0;
+  int guard = -1;
+  int direction = 0;
+};
+using EventSink = std::function<void(const GuardEvent&, const SimState&)>;
+
 /// Integrates `system` from `state` (its time_s is the start time) for options.duration_s, in
 /// place. Returns when done or when q, qd or z holds a NaN or infinity: then the message names
 /// the first bad coordinate and the time, and `state` is the last finite state.
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
-                   const LogSink& sink);
+                   const LogSink& sink, const EventSink& events = {});
 
 }  // namespace bipedsim

@@ -5,6 +5,8 @@
 //
 // derivatives() may use scratch the system owns (it is not const), but must not keep any state
 // between calls that changes its result: the whole state is the SimState.
+#include <limits>
+#include <span>
 #include <string>
 
 #include "dynamics/dynamics.hpp"
@@ -26,6 +28,29 @@ class System {
   virtual std::string coordinate_name(int i) const { return "q[" + std::to_string(i) + "]"; }
   /// Name of extra state i, for messages.
   virtual std::string extra_state_name(int i) const { return "z[" + std::to_string(i) + "]"; }
+
+  // --- Hybrid part (all optional): guards located in time, scheduled events, resets. ---
+  // Between two events the derivatives are smooth; the integrators stop exactly at every event.
+
+  /// Size of SimState::mode.
+  virtual int nmode() const { return 0; }
+  /// Number of guard functions.
+  virtual int num_guards() const { return 0; }
+  /// Writes every guard value g_i(state); an event fires where g_i crosses zero in its direction.
+  virtual void guards(const SimState& /*state*/, std::span<double> /*g*/) {}
+  /// The crossing of guard i that matters in this state: -1 downward, +1 upward, 0 inactive.
+  virtual int guard_direction(int /*guard*/, const SimState& /*state*/) const { return 0; }
+  /// Applies the event of guard i at its crossing (changes mode and may reset z).
+  virtual void apply_guard(int /*guard*/, SimState& /*state*/) {}
+  /// The first scheduled event time strictly after `after_s`; infinity when none.
+  virtual double next_event_time(double /*after_s*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
+  /// Applies every event scheduled exactly at `time_s`.
+  virtual void apply_events_at(double /*time_s*/, SimState& /*state*/) {}
+  /// Called after every completed step (fixed step) or stop (CVODE) for projections; returns
+  /// true when it changed the state (CVODE then restarts from it).
+  virtual bool after_step(SimState& /*state*/) { return false; }
 };
 
 /// The unactuated robot: M(q) qdd + h(q, qd) = 0 (no torques, no contact). Holds the Model by

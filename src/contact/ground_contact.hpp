@@ -1,0 +1,137 @@
+#pragma once
+// The paper's ground (figure 3) and friction (figure 4), point by point, and the bookkeeping of
+// which points touch: contact signals, touchdown/liftoff and the friction anchor latched at
+// touchdown. Better physics sits beside the paper's behind options (no_pull, Coulomb).
+//
+// Every point of a model is a contact point. A "foot" is a body that has contact points; its
+// friction point is the one marked `friction: true` (none: that foot has no friction).
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "control/pid.hpp"
+#include "dynamics/dynamics.hpp"
+
+namespace bipedsim {
+
+/// paper: the PID force as written, which may pull the foot down while it is below ground;
+/// no_pull: the same force clamped at >= 0 (a ground can only push).
+enum class GroundMode { paper, no_pull };
+GroundMode parse_ground_mode(const std::string& text);  ///< "paper" | "no_pull"; InputError else
+const char* to_string(GroundMode mode);
+
+/// Everything the contact model needs to know, with the paper's numbers by default.
+struct ContactSettings {
+  PidGains ground = paper_ground_gains;
+  PidGains friction = paper_friction_gains;
+  GroundMode mode = GroundMode::paper;
+  /// Beyond the paper: |Fx| <= mu Fz at each foot. While the PID asks for more, the force is held
+  /// at the limit, its integral stops, and after each step the anchor is re-latched so that the
+  /// PID asks for exactly the limit: the foot slips. Off (nullopt) in the paper.
+  std::optional<double> coulomb_mu;
+};
+
+/// Normal force at one point in contact (figure 3): PID on e = 0 - z, de = -dz/dt.
+inline double ground_normal_force(const ContactSettings& s, double height_m,
+                                  double height_rate_mps, double integral_ms) {
+  const double f = pid_output(s.ground, -height_m, -height_rate_mps, integral_ms);
+  return s.mode == GroundMode::no_pull && f < 0.0 ? 0.0 : f;
+}
+
+/// The contact points and feet of a model, fixed when the model is.
+struct ContactLayout {
+  struct ContactPointInfo {
+    int point = -1;  ///< index in Model::spec().points
+    int foot = -1;   ///< index in feet
+    Model::LinkPoint at;
+  };
+  struct Foot {
+    int body = -1;             ///< index in Model::spec().bodies
+    std::string name;          ///< the body's name
+    std::vector<int> points;   ///< indices into ContactLayout::points
+    int friction_point = -1;   ///< index into ContactLayout::points, -1 for none
+  };
+  std::vector<ContactPointInfo> points;
+  std::vector<Foot> feet;
+  int foot_index(const std::string& body_name) const;  ///< -1 if that body has no contact points
+};
+ContactLayout make_contact_layout(const Model& model);
+
+/// Where the contact model keeps its state inside a SimState (all plain values, so a run can be
+/// copied and replayed). In SimState::z: a ground integral ∫e dt per contact point (m·s), then a
+/// friction integral per foot (m·s), then the friction anchor x per foot (m; constant between
+/// events: its rate is zero). In SimState::mode: an in-contact flag per contact point, then a
+/// contact-signal flag per foot.
+struct ContactStateLayout {
+  int z_offset = 0;
+  int mode_offset = 0;
+  int points = 0;
+  int feet = 0;
+  ContactStateLayout() = default;
+  ContactStateLayout(const ContactLayout& layout, int z_offset, int mode_offset);
+  int z_size() const { return points + 2 * feet; }
+  int mode_size() const { return points + feet; }
+  int ground_integral(int point) const { return z_offset + point; }
+  int friction_integral(int foot) const { return z_offset + points + foot; }
+  int anchor(int foot) const { return z_offset + points + feet + foot; }
+  int in_contact(int point) const { return mode_offset + point; }
+  int signal(int foot) const { return mode_offset + points + foot; }
+};
+
+using ModeFlags = std::vector<std::uint8_t>;
+
+/// Sets the initial contact state: no point in contact, every signal on, integrals zero.
+void init_contact_state(const ContactStateLayout& offsets, std::span<double> z, ModeFlags& mode);
+bool foot_in_contact(const ContactLayout& layout, const ContactStateLayout& offsets,
+                     const ModeFlags& mode, int foot);
+
+/// What the contact model produced at one instant (sized once, reused).
+struct ContactOutput {
+  std::vector<PointForce> forces;       ///< one per contact point (zero when not in contact)
+  std::vector<double> normal_N;         ///< per contact point
+  std::vector<double> height_m;         ///< per contact point
+  std::vector<double> friction_N;       ///< per foot (force on the robot along x)
+  std::vector<double> slide_m;          ///< per foot: friction point x - anchor (0 when free)
+  std::vector<double> normal_total_N;   ///< per foot
+  explicit ContactOutput(const ContactLayout& layout = {});
+};
+
+/// Forces of the ground and friction for the current kinematics (forward_kinematics already run
+/// on data), and the rates of the contact integrals, written into zdot at the layout's offsets.
+void contact_forces(const ContactLayout& layout, const ContactSettings& settings,
+                    const ContactStateLayout& offsets, const ModeFlags& mode,
+                    const DynamicsData& data, std::span<const double> z, std::span<double> zdot,
+                    ContactOutput& out);
+
+/// Guard of a contact point: its height. A point out of contact (signal on) touches down when its
+/// guard crosses zero downward; a point in contact lifts off when it crosses upward.
+/// Direction of the crossing that matters now: -1 down, +1 up, 0 none (signal off).
+int guard_direction(const ContactLayout& layout, const ContactStateLayout& offsets,
+                    const ModeFlags& mode, int contact_point);
+
+/// Applies the crossing of one point's guard: toggles its contact, resets its integral, latches or
+/// releases its foot's friction anchor (x of the friction point now). Returns true on a change.
+bool apply_contact_crossing(const ContactLayout& layout, const ContactStateLayout& offsets,
+                            int contact_point, const DynamicsData& data, ModeFlags& mode,
+                            std::span<double> z);
+
+/// Switches a foot's contact signal (the paper's "digital signal"). Off: its points leave contact
+/// and every integral and the anchor are released. On: points at or below the ground touch down
+/// at once.
+void set_contact_signal(const ContactLayout& layout, const ContactStateLayout& offsets, int foot,
+                        bool on, const DynamicsData& data, ModeFlags& mode, std::span<double> z);
+
+/// Coulomb option: re-latches the anchor of every foot whose friction PID exceeds mu Fz, so the
+/// PID asks for exactly the limit (the foot has slipped). No-op without the option. Returns true
+/// if an anchor moved.
+bool relatch_slipping_anchors(const ContactLayout& layout, const ContactSettings& settings,
+                              const ContactStateLayout& offsets, const ModeFlags& mode,
+                              const DynamicsData& data, std::span<double> z);
+
+/// Puts every point at or below the ground (signal on) into contact: the start of a run.
+void settle_initial_contacts(const ContactLayout& layout, const ContactStateLayout& offsets,
+                             const DynamicsData& data, ModeFlags& mode, std::span<double> z);
+
+}  // namespace bipedsim

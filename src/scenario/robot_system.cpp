@@ -1,0 +1,191 @@
+#include "scenario/robot_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bipedsim {
+
+RobotSystem::RobotSystem(RobotSetup setup)
+    : setup_(std::move(setup)),
+      layout_(setup_.ground ? make_contact_layout(*setup_.model) : ContactLayout{}),
+      contact_state_(layout_, static_cast<int>(setup_.servos.size()), 0),
+      data_(*setup_.model),
+      tau_(VecX::Zero(setup_.model->nq())),
+      contact_out_(layout_),
+      forces_(layout_.points.size() + setup_.pushes.size()),
+      samples_(setup_.trajectory ? setup_.trajectory->columns() : 0) {
+  std::stable_sort(setup_.signals.begin(), setup_.signals.end(),
+                   [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  for (const auto& e : setup_.signals) event_times_.push_back(e.time_s);
+  for (const auto& p : setup_.pushes) {
+    event_times_.push_back(p.start_s);
+    if (std::isfinite(p.end_s)) event_times_.push_back(p.end_s);
+  }
+  std::sort(event_times_.begin(), event_times_.end());
+  event_times_.erase(std::unique(event_times_.begin(), event_times_.end()), event_times_.end());
+}
+
+// Contact forces and the pushes whose flag is on.
+void RobotSystem::gather_forces(const SimState& state, const ContactOutput& contact) {
+  std::copy(contact.forces.begin(), contact.forces.end(), forces_.begin());
+  for (size_t i = 0; i < setup_.pushes.size(); ++i) {
+    const ExternalForce& p = setup_.pushes[i];
+    const bool on = state.mode[push_mode_offset() + i] != 0;
+    forces_[contact.forces.size() + i] = {p.link, p.position_m, on ? p.force_N : Vec2::Zero()};
+  }
+}
+
+std::string RobotSystem::coordinate_name(int i) const {
+  return setup_.model->coordinate_names().at(i);
+}
+
+std::string RobotSystem::extra_state_name(int i) const {
+  const int servos = static_cast<int>(setup_.servos.size());
+  if (i < servos) return "servo integral of " + setup_.servos[i].joint;
+  const int c = i - servos;
+  const auto& points = setup_.model->spec().points;
+  if (c < contact_state_.points) return "ground integral of " + points[layout_.points[c].point].name;
+  if (c < contact_state_.points + contact_state_.feet)
+    return "friction integral of " + layout_.feet[c - contact_state_.points].name;
+  return "friction anchor of " + layout_.feet[c - contact_state_.points - contact_state_.feet].name;
+}
+
+void RobotSystem::servo_torques(double t, const SimState& state, std::span<double> zdot,
+                                RobotOutputs* out) {
+  if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
+  tau_.setZero();
+  for (size_t s = 0; s < setup_.servos.size(); ++s) {
+    const JointServo& servo = setup_.servos[s];
+    double desired = servo.hold_angle_rad, desired_rate = 0.0;
+    if (servo.trajectory_column >= 0) {
+      desired = samples_[servo.trajectory_column].angle_rad;
+      desired_rate = samples_[servo.trajectory_column].rate_radps;
+    }
+    const int c = servo.coordinate;
+    const double error = desired - state.q[c];
+    const LimitedPid u = limited_pid(servo.gains, error, desired_rate - state.qd[c], state.z[s],
+                                     servo.torque_limit_Nm);
+    tau_[c] += u.output;
+    zdot[s] = u.integral_rate;
+    if (out) {
+      out->desired_rad[s] = desired;
+      out->desired_rate_radps[s] = desired_rate;
+      out->torque_Nm[s] = u.output;
+    }
+  }
+}
+
+void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) {
+  const Model& model = *setup_.model;
+  std::span<double> zd(zdot.data(), static_cast<size_t>(zdot.size()));
+  servo_torques(t, state, zd, nullptr);
+  forward_kinematics(model, state.q, state.qd, data_);
+  if (setup_.ground) {
+    contact_forces(layout_, setup_.contact, contact_state_, state.mode, data_,
+                   std::span<const double>(state.z.data(), state.z.size()), zd, contact_out_);
+  }
+  gather_forces(state, contact_out_);
+  forward_dynamics(model, state.q, state.qd, tau_, forces_, qdd, data_);
+}
+
+void RobotSystem::guards(const SimState& state, std::span<double> g) {
+  forward_kinematics(*setup_.model, state.q, VecX(), data_);
+  for (int p = 0; p < contact_state_.points; ++p) {
+    const auto& at = layout_.points[p].at;
+    g[p] = point_position(data_, at.link, at.position_m).y();
+  }
+}
+
+int RobotSystem::guard_direction(int guard, const SimState& state) const {
+  return bipedsim::guard_direction(layout_, contact_state_, state.mode, guard);
+}
+
+void RobotSystem::apply_guard(int guard, SimState& state) {
+  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  apply_contact_crossing(layout_, contact_state_, guard, data_, state.mode,
+                         std::span<double>(state.z.data(), state.z.size()));
+}
+
+double RobotSystem::next_event_time(double after_s) const {
+  const auto next = std::upper_bound(event_times_.begin(), event_times_.end(), after_s);
+  return next == event_times_.end() ? std::numeric_limits<double>::infinity() : *next;
+}
+
+void RobotSystem::apply_events_at(double time_s, SimState& state) {
+  for (size_t i = 0; i < setup_.pushes.size(); ++i) {
+    const ExternalForce& p = setup_.pushes[i];
+    if (p.start_s == time_s) state.mode[push_mode_offset() + i] = 1;
+    if (p.end_s == time_s) state.mode[push_mode_offset() + i] = 0;
+  }
+  if (!setup_.ground) return;
+  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  for (const auto& e : setup_.signals)
+    if (e.time_s == time_s)
+      set_contact_signal(layout_, contact_state_, e.foot, e.on, data_, state.mode,
+                         std::span<double>(state.z.data(), state.z.size()));
+}
+
+bool RobotSystem::after_step(SimState& state) {
+  if (!setup_.ground || !setup_.contact.coulomb_mu) return false;
+  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  return relatch_slipping_anchors(layout_, setup_.contact, contact_state_, state.mode, data_,
+                           std::span<double>(state.z.data(), state.z.size()));
+}
+
+SimState RobotSystem::initial_state(double time_s, const VecX& q, const VecX& qd) {
+  SimState state(nq(), nz());
+  state.time_s = time_s;
+  state.q = q;
+  state.qd = qd;
+  state.mode.assign(nmode(), 0);
+  for (size_t i = 0; i < setup_.pushes.size(); ++i) {
+    const ExternalForce& p = setup_.pushes[i];
+    state.mode[push_mode_offset() + i] = p.start_s <= time_s && time_s < p.end_s ? 1 : 0;
+  }
+  if (setup_.ground) {
+    std::span<double> z(state.z.data(), state.z.size());
+    init_contact_state(contact_state_, z, state.mode);
+    // Signals switched at or before the start take effect first.
+    for (const auto& e : setup_.signals)
+      if (e.time_s <= time_s) state.mode[contact_state_.signal(e.foot)] = e.on ? 1 : 0;
+    forward_kinematics(*setup_.model, q, qd, data_);
+    settle_initial_contacts(layout_, contact_state_, data_, state.mode, z);
+  }
+  return state;
+}
+
+RobotOutputs RobotSystem::make_outputs() const {
+  RobotOutputs out;
+  const size_t n = setup_.servos.size();
+  out.desired_rad.assign(n, 0.0);
+  out.desired_rate_radps.assign(n, 0.0);
+  out.torque_Nm.assign(n, 0.0);
+  out.contact = ContactOutput(layout_);
+  return out;
+}
+
+void RobotSystem::evaluate(double t, const SimState& state, RobotOutputs& out) {
+  const Model& model = *setup_.model;
+  VecX zdot_scratch = VecX::Zero(nz());  // logging only, not the step loop
+  std::span<double> zd(zdot_scratch.data(), zdot_scratch.size());
+  servo_torques(t, state, zd, &out);
+  forward_kinematics(model, state.q, state.qd, data_);
+  if (setup_.ground)
+    contact_forces(layout_, setup_.contact, contact_state_, state.mode, data_,
+                   std::span<const double>(state.z.data(), state.z.size()), zd, out.contact);
+  out.com_m = center_of_mass(model, data_);
+  out.kinetic_J = kinetic_energy(model, data_);
+  out.potential_J = potential_energy(model, data_);
+  double moment = 0.0, total = 0.0;
+  for (size_t p = 0; p < layout_.points.size(); ++p) {
+    const double fz = out.contact.normal_N[p];
+    if (fz <= 0.0) continue;
+    const auto& at = layout_.points[p].at;
+    moment += fz * point_position(data_, at.link, at.position_m).x();
+    total += fz;
+  }
+  out.cop_x_m = total > 0.0 ? moment / total : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace bipedsim

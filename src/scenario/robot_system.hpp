@@ -1,0 +1,119 @@
+#pragma once
+// RobotSystem: the paper's whole simulation assembled (figure 1a) — the robot's dynamics, a PID
+// servo on each actuated joint tracking the trajectory file (figure 2), the PID ground at every
+// contact point (figure 3) and the latched-anchor friction PID per foot (figure 4), with contact
+// signals a scenario switches at given times.
+//
+// State layout (all in SimState, nothing hidden here):
+//   z    = [servo integrals ∫e dt, one per servo (rad·s)] [contact block, see ContactStateLayout]
+//   mode = [contact flags, see ContactStateLayout] [one on/off flag per push]
+// Pushes and contact signals switch by flags set at their scheduled times, so the integrators see
+// a clean discontinuity at the event and never half a push inside a step.
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "contact/ground_contact.hpp"
+#include "control/pid.hpp"
+#include "control/trajectory.hpp"
+#include "sim/system.hpp"
+
+namespace bipedsim {
+
+/// One joint servo (figure 2): torque = Kp e + Kd (θ̇_desired − θ̇) + Ki ∫e, e = θ_desired − θ.
+struct JointServo {
+  std::string joint;
+  int coordinate = -1;         ///< index in q
+  int trajectory_column = -1;  ///< column of the trajectory, -1: hold `hold_angle_rad`
+  double hold_angle_rad = 0.0;
+  PidGains gains = paper_servo_gains;
+  std::optional<double> torque_limit_Nm;  ///< beyond the paper: saturation with anti-windup
+};
+
+/// A contact signal switched at a time (the paper's "digital signal" on a foot).
+struct ContactSignalEvent {
+  double time_s = 0.0;
+  int foot = -1;  ///< index in ContactLayout::feet
+  bool on = false;
+};
+
+/// A constant force on a body over a time window (a push, the friction rig's 400 N).
+struct ExternalForce {
+  int link = -1;                   ///< where it acts: link and position in the link frame
+  Vec2 position_m = Vec2::Zero();
+  Vec2 force_N = Vec2::Zero();     ///< world axes
+  double start_s = 0.0;
+  double end_s = std::numeric_limits<double>::infinity();
+};
+
+/// Everything that makes a robot run, resolved against its model.
+struct RobotSetup {
+  std::shared_ptr<const Model> model;
+  std::optional<Trajectory> trajectory;
+  std::vector<JointServo> servos;
+  bool ground = true;  ///< the ground (z = 0) with its contact model; false: no ground at all
+  ContactSettings contact;
+  std::vector<ContactSignalEvent> signals;  ///< sorted by time
+  std::vector<ExternalForce> pushes;  ///< their start and end times are scheduled events
+};
+
+/// What the robot does at one instant, for logs and summaries.
+struct RobotOutputs {
+  std::vector<double> desired_rad, desired_rate_radps, torque_Nm;  ///< per servo
+  ContactOutput contact;
+  Vec2 com_m = Vec2::Zero();
+  double cop_x_m = 0.0;      ///< centre of pressure along x (NaN when nothing pushes)
+  double kinetic_J = 0.0, potential_J = 0.0;
+};
+
+class RobotSystem final : public System {
+ public:
+  explicit RobotSystem(RobotSetup setup);
+
+  int nq() const override { return setup_.model->nq(); }
+  int nz() const override { return static_cast<int>(setup_.servos.size()) + contact_state_.z_size(); }
+  int nmode() const override { return push_mode_offset() + static_cast<int>(setup_.pushes.size()); }
+  void derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) override;
+  std::string coordinate_name(int i) const override;
+  std::string extra_state_name(int i) const override;
+
+  int num_guards() const override { return setup_.ground ? contact_state_.points : 0; }
+  void guards(const SimState& state, std::span<double> g) override;
+  int guard_direction(int guard, const SimState& state) const override;
+  void apply_guard(int guard, SimState& state) override;
+  double next_event_time(double after_s) const override;
+  void apply_events_at(double time_s, SimState& state) override;
+  bool after_step(SimState& state) override;
+
+  /// A state of the right sizes from q, qd: integrals zero, signals on, and the points that start
+  /// at or below the ground already in contact.
+  SimState initial_state(double time_s, const VecX& q, const VecX& qd);
+
+  /// Everything at one instant (forces, torques, desired angles, centre of mass and pressure).
+  void evaluate(double t, const SimState& state, RobotOutputs& out);
+  RobotOutputs make_outputs() const;
+
+  const RobotSetup& setup() const { return setup_; }
+  const ContactLayout& contact_layout() const { return layout_; }
+  const ContactStateLayout& contact_state() const { return contact_state_; }
+
+ private:
+  void servo_torques(double t, const SimState& state, std::span<double> zdot, RobotOutputs* out);
+  void gather_forces(const SimState& state, const ContactOutput& contact);
+  int push_mode_offset() const { return setup_.ground ? contact_state_.mode_size() : 0; }
+
+  RobotSetup setup_;
+  ContactLayout layout_;
+  ContactStateLayout contact_state_;
+  // Scratch, sized once (derivatives() allocates nothing):
+  DynamicsData data_;
+  VecX tau_;
+  ContactOutput contact_out_;
+  std::vector<PointForce> forces_;  ///< contact forces, then the pushes
+  std::vector<double> event_times_;  ///< signal switches and push starts/ends, sorted, unique
+  std::vector<TrajectorySample> samples_;
+};
+
+}  // namespace bipedsim

@@ -1,0 +1,162 @@
+#include "sim/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace bipedsim {
+
+struct CvodeIntegrator::Impl {
+  System& system;
+  CvodeOptions options;
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver solver = nullptr;
+  void* mem = nullptr;
+  int nq, nz, ng;
+  SimState work;  // (q, qd, z) unpacked from y; its mode is the one of the last reset
+  VecX qdd, zdot;
+  std::vector<double> guard_values;
+  std::vector<int> directions, roots;
+
+  Impl(System& s, const CvodeOptions& o, const SimState& initial)
+      : system(s), options(o), nq(s.nq()), nz(s.nz()), ng(s.num_guards()), work(initial),
+        qdd(VecX::Zero(nq)), zdot(VecX::Zero(nz)), guard_values(ng), directions(ng), roots(ng) {}
+
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (solver) SUNLinSolFree(solver);
+    if (matrix) SUNMatDestroy(matrix);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+
+  int size() const { return 2 * nq + nz; }
+
+  void unpack(realtype t, N_Vector v) {
+    const double* d = N_VGetArrayPointer(v);
+    work.time_s = t;
+    work.q = Eigen::Map<const VecX>(d, nq);
+    work.qd = Eigen::Map<const VecX>(d + nq, nq);
+    work.z = Eigen::Map<const VecX>(d + 2 * nq, nz);
+  }
+
+  void pack(const SimState& s) {
+    double* d = N_VGetArrayPointer(y);
+    Eigen::Map<VecX>(d, nq) = s.q;
+    Eigen::Map<VecX>(d + nq, nq) = s.qd;
+    Eigen::Map<VecX>(d + 2 * nq, nz) = s.z;
+  }
+
+  static int rhs(realtype t, N_Vector yv, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->unpack(t, yv);
+    self->system.derivatives(t, self->work, self->qdd, self->zdot);
+    double* d = N_VGetArrayPointer(ydot);
+    Eigen::Map<VecX>(d, self->nq) = self->work.qd;
+    Eigen::Map<VecX>(d + self->nq, self->nq) = self->qdd;
+    Eigen::Map<VecX>(d + 2 * self->nq, self->nz) = self->zdot;
+    for (int i = 0; i < self->size(); ++i)
+      if (!std::isfinite(d[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    return 0;
+  }
+
+  static int guards(realtype t, N_Vector yv, realtype* g, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->unpack(t, yv);
+    self->system.guards(self->work, self->guard_values);
+    for (int i = 0; i < self->ng; ++i)
+      g[i] = self->directions[i] == 0 ? 1.0 : self->guard_values[i];  // inactive: never crosses
+    return 0;
+  }
+
+  void check(int flag, const char* what) {
+    if (flag < 0) throw std::runtime_error(fmt::format("CVODE {} failed (flag {})", what, flag));
+  }
+
+  void start(const SimState& s) {
+    check(SUNContext_Create(nullptr, &context), "context");
+    y = N_VNew_Serial(size(), context);
+    pack(s);
+    mem = CVodeCreate(CV_BDF, context);
+    if (!mem) throw std::runtime_error("CVodeCreate failed");
+    check(CVodeInit(mem, rhs, s.time_s, y), "init");
+    check(CVodeSetUserData(mem, this), "user data");
+    check(CVodeSStolerances(mem, options.rtol, options.atol), "tolerances");
+    matrix = SUNDenseMatrix(size(), size(), context);
+    solver = SUNLinSol_Dense(y, matrix, context);
+    check(CVodeSetLinearSolver(mem, solver, matrix), "linear solver");
+    check(CVodeSetMaxNumSteps(mem, options.max_steps), "max steps");
+    if (options.max_step_s > 0) check(CVodeSetMaxStep(mem, options.max_step_s), "max step");
+    if (ng > 0) {
+      check(CVodeRootInit(mem, ng, guards), "root init");
+      CVodeSetNoInactiveRootWarn(mem);
+    }
+    set_directions(s);
+  }
+
+  void set_directions(const SimState& s) {
+    if (ng == 0) return;
+    for (int i = 0; i < ng; ++i) directions[i] = system.guard_direction(i, s);
+    check(CVodeSetRootDirection(mem, directions.data()), "root direction");
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(System& system, const SimState& initial,
+                                 const CvodeOptions& options)
+    : impl_(std::make_unique<Impl>(system, options, initial)) {
+  impl_->start(initial);
+  crossed_.reserve(system.num_guards());
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+long CvodeIntegrator::current_steps() const {
+  long n = 0;
+  CVodeGetNumSteps(impl_->mem, &n);
+  return n;
+}
+
+void CvodeIntegrator::reset(const SimState& state) {
+  steps_before_reset_ += current_steps();
+  impl_->work.mode = state.mode;
+  impl_->pack(state);
+  impl_->check(CVodeReInit(impl_->mem, state.time_s, impl_->y), "reinit");
+  impl_->set_directions(state);
+}
+
+CvodeIntegrator::Advance CvodeIntegrator::advance(SimState& state, double t_stop) {
+  Advance result;
+  crossed_.clear();
+  CVodeSetStopTime(impl_->mem, t_stop);
+  realtype t_reached = state.time_s;
+  const int flag = CVode(impl_->mem, t_stop, impl_->y, &t_reached, CV_NORMAL);
+  impl_->unpack(t_reached, impl_->y);
+  state.time_s = flag == CV_TSTOP_RETURN || flag == CV_SUCCESS ? t_stop : t_reached;
+  state.q = impl_->work.q;
+  state.qd = impl_->work.qd;
+  state.z = impl_->work.z;
+  if (flag < 0) {
+    result.ok = false;
+    result.error = fmt::format("CVODE could not advance past t = {:.9g} s (flag {}: {})",
+                               t_reached, flag, CVodeGetReturnFlagName(flag));
+    return result;
+  }
+  if (flag == CV_ROOT_RETURN) {
+    CVodeGetRootInfo(impl_->mem, impl_->roots.data());
+    for (int i = 0; i < impl_->ng; ++i)
+      if (impl_->roots[i] != 0) crossed_.push_back(i);
+    result.guard_crossed = !crossed_.empty();
+  }
+  return result;
+}
+
+}  // namespace bipedsim

@@ -1,0 +1,53 @@
+#pragma once
+// CvodeIntegrator: SUNDIALS CVODE (BDF, Newton with a dense linear solver) over a System, with
+// CVODE's root finding on the system's guards — the open counterpart of Simulink's ode15s with
+// zero-crossing detection. Between two discrete changes (contact, a scheduled event) the system
+// is smooth; at each change the run loop calls reset(), which restarts CVODE from that state.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/system.hpp"
+
+namespace bipedsim {
+
+/// Tolerances and limits of a CVODE run.
+struct CvodeOptions {
+  double rtol = 1e-6;          ///< relative tolerance on every state
+  double atol = 1e-8;          ///< absolute tolerance on every state (m, rad, m·s, ...)
+  double max_step_s = 0.0;     ///< 0: no limit
+  long max_steps = 100000000;  ///< per advance() call
+};
+
+class CvodeIntegrator {
+ public:
+  CvodeIntegrator(System& system, const SimState& initial, const CvodeOptions& options);
+  ~CvodeIntegrator();
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  /// How an advance() ended.
+  struct Advance {
+    bool ok = true;
+    bool guard_crossed = false;  ///< stopped at a guard crossing; `guards` lists which
+    std::string error;           ///< CVODE's failure, when !ok
+  };
+  /// Integrates from the current time toward t_stop (never past it); `state` receives the state
+  /// where it stopped: at t_stop, or at the first guard crossing before it.
+  Advance advance(SimState& state, double t_stop);
+  /// The guards that crossed at the last advance() that stopped on one.
+  const std::vector<int>& crossed_guards() const { return crossed_; }
+  /// Restarts from `state` after a discrete change (its mode and z may differ).
+  void reset(const SimState& state);
+  /// CVODE's internal steps so far (all restarts included).
+  long steps() const { return steps_before_reset_ + current_steps(); }
+
+ private:
+  struct Impl;
+  long current_steps() const;
+  std::unique_ptr<Impl> impl_;
+  std::vector<int> crossed_;
+  long steps_before_reset_ = 0;
+};
+
+}  // namespace bipedsim

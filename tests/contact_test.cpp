@@ -1,0 +1,135 @@
+// The paper's ground and friction on their own rigs (paper, "Tuning the coefficients"): a 35 kg
+// body dropped 10 cm must neither bounce nor sink more than 1 cm; pushed by 400 N it must not
+// slide more than 1 cm. Run through the same RobotSystem and integrators as the robot.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "scenario/robot_system.hpp"
+#include "sim/simulate.hpp"
+
+namespace bipedsim {
+namespace {
+
+constexpr double kMass = 35.0, kDrop = 0.10, kG = 9.81;
+
+// A block free in the plane with one contact point at its centre of mass (so contact forces
+// make no moment), marked as its foot's friction point.
+std::shared_ptr<const Model> block_model() {
+  return std::make_shared<const Model>(ModelBuilder("block")
+                                           .body("block", kMass, {0.0, 0.0}, kMass * 0.02 / 6.0)
+                                           .planar("base", "world", "block", {"x", "z", "pitch"})
+                                           .point("sole", "block", {0.0, 0.0}, true)
+                                           .build());
+}
+
+SimOptions options(IntegratorKind kind, double duration_s, double dt_s, double rate_hz) {
+  SimOptions o;
+  o.integrator = kind;
+  o.duration_s = duration_s;
+  o.dt_s = dt_s;
+  o.output_rate_hz = rate_hz;
+  o.cvode.rtol = 1e-9;
+  o.cvode.atol = 1e-11;
+  return o;
+}
+
+struct DropRun {
+  std::vector<GuardEvent> events;
+  double min_z = 1e9, final_z = 0.0;
+  SimResult result;
+};
+
+DropRun drop(IntegratorKind kind, double dt_s) {
+  RobotSetup setup;
+  setup.model = block_model();
+  RobotSystem system(setup);
+  VecX q = VecX::Zero(3), qd = VecX::Zero(3);
+  q[1] = kDrop;
+  SimState state = system.initial_state(0.0, q, qd);
+  DropRun run;
+  run.result = simulate(
+      system, state, options(kind, 2.0, dt_s, 10000.0),
+      [&](const SimState& s) { run.min_z = std::min(run.min_z, s.q[1]); },
+      [&](const GuardEvent& e, const SimState&) { run.events.push_back(e); });
+  run.final_z = state.q[1];
+  return run;
+}
+
+TEST(GroundDrop, PaperGainsNeitherBounceNorSinkWithCvode) {
+  const DropRun run = drop(IntegratorKind::cvode, 1e-4);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  ASSERT_GE(run.events.size(), 1u);
+  // Free fall to the ground: t = sqrt(2 h / g), located by CVODE's root finding.
+  EXPECT_NEAR(run.events[0].time_s, std::sqrt(2 * kDrop / kG), 1e-6);
+  EXPECT_EQ(run.events[0].direction, -1);
+  // No bounce: the only contact event is the touchdown.
+  EXPECT_EQ(run.events.size(), 1u);
+  // The paper's requirement: sink less than 1 cm; the integral brings it back to the surface.
+  EXPECT_GT(run.min_z, -0.01);
+  EXPECT_LT(run.min_z, 0.0);
+  EXPECT_NEAR(run.final_z, 0.0, 1e-4);
+}
+
+TEST(GroundDrop, FixedStepLocatesTouchdownWithinTheStep) {
+  // RK4 integrates free fall (a quadratic) exactly, so the located touchdown is exact too,
+  // although dt = 1e-3 puts grid points 1 ms apart.
+  for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::semi_implicit_euler}) {
+    const double dt = kind == IntegratorKind::rk4 ? 1e-3 : 1e-4;
+    const DropRun run = drop(kind, dt);
+    ASSERT_TRUE(run.result.completed) << run.result.message;
+    ASSERT_GE(run.events.size(), 1u);
+    // Semi-implicit Euler's free fall is off by O(g t dt) = 1e-4 s in time.
+    const double tolerance = kind == IntegratorKind::rk4 ? 1e-9 : 2e-4;
+    EXPECT_NEAR(run.events[0].time_s, std::sqrt(2 * kDrop / kG), tolerance) << to_string(kind);
+    EXPECT_EQ(run.events.size(), 1u) << to_string(kind);
+    EXPECT_GT(run.min_z, -0.01) << to_string(kind);
+  }
+}
+
+struct PushRun {
+  double max_slide = 0.0, final_x = 0.0;
+  SimResult result;
+};
+
+PushRun push(std::optional<double> mu, IntegratorKind kind) {
+  RobotSetup setup;
+  setup.model = block_model();
+  setup.contact.coulomb_mu = mu;
+  // 400 N along +x at the centre of mass from t = 0.5 s on (the paper's friction rig).
+  setup.pushes.push_back({2, Vec2::Zero(), Vec2(400.0, 0.0), 0.5, 3.0});
+  RobotSystem system(setup);
+  VecX q = VecX::Zero(3), qd = VecX::Zero(3);  // standing on the ground, z = 0
+  SimState state = system.initial_state(0.0, q, qd);
+  PushRun run;
+  run.result = simulate(system, state, options(kind, 3.0, 1e-4, 1000.0), [&](const SimState& s) {
+    run.max_slide = std::max(run.max_slide, std::abs(s.q[0]));
+  });
+  run.final_x = state.q[0];
+  return run;
+}
+
+TEST(Friction, PaperGainsHoldA400NewtonPushWithinOneCentimetre) {
+  for (IntegratorKind kind : {IntegratorKind::cvode, IntegratorKind::rk4}) {
+    const PushRun run = push(std::nullopt, kind);
+    ASSERT_TRUE(run.result.completed) << run.result.message;
+    EXPECT_LT(run.max_slide, 0.01) << to_string(kind);
+    // Static deflection F / Kp = 5 mm at most; the integral then pulls it back toward 0.
+    EXPECT_GT(run.max_slide, 1e-3) << to_string(kind);
+    EXPECT_LT(std::abs(run.final_x), 2e-3) << to_string(kind);
+  }
+}
+
+TEST(Friction, CoulombLimitLetsItSlide) {
+  // mu = 0.2: at most 0.2 * 35 * 9.81 = 69 N resists 400 N, so it accelerates at >= 9.5 m/s^2
+  // for 2.5 s: well over a metre.
+  const PushRun run = push(0.2, IntegratorKind::rk4);
+  ASSERT_TRUE(run.result.completed) << run.result.message;
+  EXPECT_GT(run.final_x, 1.0);
+  const double a_min = (400.0 - 0.2 * kMass * kG) / kMass;
+  EXPECT_GT(run.final_x, 0.5 * a_min * 2.5 * 2.5 * 0.95);
+}
+
+}  // namespace
+}  // namespace bipedsim
