@@ -131,5 +131,58 @@ TEST(Friction, CoulombLimitLetsItSlide) {
   EXPECT_GT(run.final_x, 0.5 * a_min * 2.5 * 2.5 * 0.95);
 }
 
+TEST(ContactSignal, ForcedOffTheFootFallsThroughAndOnItTouchesDownAtOnce) {
+  // The paper's "digital signal": with the signal off the ground ignores the foot entirely.
+  RobotSetup setup;
+  setup.model = block_model();
+  setup.signals = {{0.5, 0, false}, {0.6, 0, true}};
+  RobotSystem system(setup);
+  SimState state = system.initial_state(0.0, VecX::Zero(3), VecX::Zero(3));
+  const ContactStateLayout& cs = system.contact_state();
+  EXPECT_EQ(state.mode[cs.in_contact(0)], 1);  // starts on the ground, in contact
+  double z_before_off = 0.0, z_at_on = 0.0;
+  std::vector<GuardEvent> events;
+  bool contact_while_off = false;
+  const SimResult r = simulate(
+      system, state, options(IntegratorKind::rk4, 0.8, 1e-5, 10000.0),
+      [&](const SimState& s) {
+        if (std::abs(s.time_s - 0.5) < 1e-9) z_before_off = s.q[1];
+        if (std::abs(s.time_s - 0.6) < 1e-9) z_at_on = s.q[1];
+        if (s.time_s > 0.5 && s.time_s < 0.6 && s.mode[cs.in_contact(0)]) contact_while_off = true;
+      },
+      [&](const GuardEvent& e, const SimState&) { events.push_back(e); });
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_EQ(r.scheduled_events, 2);
+  EXPECT_FALSE(contact_while_off);
+  // Free fall for 0.1 s: z drops by g t^2 / 2 = 0.049 m (it started at rest on the ground).
+  EXPECT_NEAR(z_at_on - z_before_off, -0.5 * kG * 0.1 * 0.1, 1e-4);
+  // Switched on 5 cm below ground, the point is in contact at once (no guard crossing needed);
+  // the stiff ground then throws it out (a liftoff follows).
+  EXPECT_EQ(state.mode[cs.signal(0)], 1);
+  ASSERT_FALSE(events.empty());
+  EXPECT_GT(events.front().time_s, 0.6);
+  EXPECT_EQ(events.front().direction, +1);
+}
+
+TEST(Divergence, PenetrationBeyondTheLimitStopsTheRun) {
+  // Ground gains 1000x too soft: the block sinks far below the 10 cm limit.
+  RobotSetup setup;
+  setup.model = block_model();
+  setup.contact.ground = {1.8e3, 3e1, 0.0};
+  RobotSystem system(setup);
+  VecX q = VecX::Zero(3);
+  q[1] = kDrop;
+  SimState state = system.initial_state(0.0, q, VecX::Zero(3));
+  long long rows = 0;
+  const SimResult r = simulate(system, state, options(IntegratorKind::rk4, 3.0, 1e-4, 100.0),
+                               [&](const SimState&) { ++rows; });
+  EXPECT_FALSE(r.completed);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_NE(r.message.find("contact point 'sole'"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("below the ground"), std::string::npos) << r.message;
+  EXPECT_GT(rows, 10);  // the log up to the failure is kept
+  EXPECT_GT(state.q[1], -0.10 - 0.05);  // the state returned is the last sound one
+}
+
 }  // namespace
 }  // namespace bipedsim

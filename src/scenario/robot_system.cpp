@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 namespace bipedsim {
 
 RobotSystem::RobotSystem(RobotSetup setup)
@@ -131,6 +133,25 @@ bool RobotSystem::after_step(SimState& state) {
   forward_kinematics(*setup_.model, state.q, state.qd, data_);
   return relatch_slipping_anchors(layout_, setup_.contact, contact_state_, state.mode, data_,
                            std::span<double>(state.z.data(), state.z.size()));
+}
+
+std::string RobotSystem::check_state(const SimState& state) {
+  const Model& model = *setup_.model;
+  forward_kinematics(model, state.q, state.qd, data_);
+  const double kinetic = kinetic_energy(model, data_);
+  if (kinetic > setup_.limits.max_kinetic_J)
+    return fmt::format("kinetic energy {:.4g} J exceeds the limit {:.4g} J (runaway)", kinetic,
+                       setup_.limits.max_kinetic_J);
+  for (int p = 0; p < contact_state_.points; ++p) {
+    if (!state.mode[contact_state_.in_contact(p)]) continue;
+    const auto& at = layout_.points[p].at;
+    const double depth = -point_position(data_, at.link, at.position_m).y();
+    if (depth > setup_.limits.max_penetration_m)
+      return fmt::format("contact point '{}' is {:.4g} m below the ground (limit {:.4g} m)",
+                         model.spec().points[layout_.points[p].point].name, depth,
+                         setup_.limits.max_penetration_m);
+  }
+  return {};
 }
 
 SimState RobotSystem::initial_state(double time_s, const VecX& q, const VecX& qd) {

@@ -48,6 +48,12 @@ struct ExternalForce {
   double end_s = std::numeric_limits<double>::infinity();
 };
 
+/// When a run is no longer physical and stops as diverged (checked at every output sample).
+struct DivergenceLimits {
+  double max_penetration_m = 0.10;  ///< a contact point deeper than this (the paper asks < 1 cm)
+  double max_kinetic_J = 1e6;       ///< runaway energy
+};
+
 /// Everything that makes a robot run, resolved against its model.
 struct RobotSetup {
   std::shared_ptr<const Model> model;
@@ -57,6 +63,7 @@ struct RobotSetup {
   ContactSettings contact;
   std::vector<ContactSignalEvent> signals;  ///< sorted by time
   std::vector<ExternalForce> pushes;  ///< their start and end times are scheduled events
+  DivergenceLimits limits;
 };
 
 /// What the robot does at one instant, for logs and summaries.
@@ -86,6 +93,7 @@ class RobotSystem final : public System {
   double next_event_time(double after_s) const override;
   void apply_events_at(double time_s, SimState& state) override;
   bool after_step(SimState& state) override;
+  std::string check_state(const SimState& state) override;
 
   /// A state of the right sizes from q, qd: integrals zero, signals on, and the points that start
   /// at or below the ground already in contact.

@@ -342,6 +342,7 @@ SimResult simulate(System& system, SimState& state, const SimOptions& options,
         }
       }
       result.steps = cvode.steps();
+      if (what.empty()) what = system.check_state(state);
       if (!what.empty()) {
         stop_diverged(what, state.time_s, last_emitted);
         return finish();
@@ -360,11 +361,13 @@ SimResult simulate(System& system, SimState& state, const SimOptions& options,
       std::string what = stepper.advance(state, t_next, dt);
       result.steps = i;
       if (what.empty()) what = describe_non_finite(system, state);
+      const bool sample = (i % plan.steps_per_output == 0) || i == plan.steps;
+      if (what.empty() && sample) what = system.check_state(state);
       if (!what.empty()) {
         stop_diverged(fmt::format("(step {}) {}", i, what), t_next, last_emitted);
         return finish();
       }
-      last_emitted = (i % plan.steps_per_output == 0) || i == plan.steps;
+      last_emitted = sample;
       if (last_emitted) emit(state);
     }
   }

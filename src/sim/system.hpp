@@ -48,6 +48,10 @@ class System {
   }
   /// Applies every event scheduled exactly at `time_s`.
   virtual void apply_events_at(double /*time_s*/, SimState& /*state*/) {}
+  /// A physical sanity check run at every output sample (e.g. penetration beyond a limit,
+  /// runaway energy): "" when the state is sound, else what is wrong. A message stops the run as
+  /// diverged, keeping the log up to that sample.
+  virtual std::string check_state(const SimState& /*state*/) { return {}; }
   /// Called after every completed step (fixed step) or stop (CVODE) for projections; returns
   /// true when it changed the state (CVODE then restarts from it).
   virtual bool after_step(SimState& /*state*/) { return false; }
