@@ -222,3 +222,17 @@ TEST(Builder, FixedBasePendulumMatchesClosedForm) {
 
 }  // namespace
 }  // namespace bipedsim
+
+namespace bipedsim {
+namespace {
+TEST(Planar, InertiaToParentIsTheCongruenceTransform) {
+  const Transform2 a = Transform2::from(0.7, Vec2(0.3, -0.2));
+  const Mat3 i = spatial_inertia(2.0, Vec2(0.1, -0.3), 0.05) + Mat3::Identity() * 0.01;
+  const Mat3 x = a.motion_matrix_to_child();
+  EXPECT_LT((a.inertia_to_parent(i) - x.transpose() * i * x).norm(), 1e-14);
+  // And a body's inertia moved to the parent equals the inertia of the body placed there.
+  const Mat3 placed = spatial_inertia(2.0, a.apply(Vec2(0.1, -0.3)), 0.05);
+  EXPECT_LT((a.inertia_to_parent(spatial_inertia(2.0, Vec2(0.1, -0.3), 0.05)) - placed).norm(), 1e-14);
+}
+}  // namespace
+}  // namespace bipedsim

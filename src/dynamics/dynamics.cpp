@@ -137,8 +137,7 @@ void forward_dynamics(const Model& model, const VecX& q, const VecX& qd, const V
     const Vec3& U = data.u_col[i];
     const Mat3 ia_reduced = ia - U * U.transpose() / data.d[i];
     const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] / data.d[i]);
-    const Mat3 x = data.to_parent[i].motion_matrix_to_child();
-    data.articulated[link.parent] += x.transpose() * ia_reduced * x;
+    data.articulated[link.parent] += data.to_parent[i].inertia_to_parent(ia_reduced);
     data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
   }
   // Pass 3: accelerations, root to leaves.
@@ -161,8 +160,7 @@ void mass_matrix(const Model& model, const VecX& q, MatX& mass, DynamicsData& da
   for (int i = 0; i < n; ++i) data.articulated[i] = links[i].inertia;  // composite inertias
   for (int i = n - 1; i >= 0; --i) {
     if (links[i].parent < 0) continue;
-    const Mat3 x = data.to_parent[i].motion_matrix_to_child();
-    data.articulated[links[i].parent] += x.transpose() * data.articulated[i] * x;
+    data.articulated[links[i].parent] += data.to_parent[i].inertia_to_parent(data.articulated[i]);
   }
   mass.setZero(n, n);
   for (int i = 0; i < n; ++i) {

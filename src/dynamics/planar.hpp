@@ -90,6 +90,26 @@ struct Transform2 {
          shift.y(), s, c;
     return x;
   }
+
+  /// X^T I X for X = motion_matrix_to_child(): a symmetric inertia in B coordinates seen from A
+  /// (how ABA and CRBA hand a child's inertia to its parent). Uses X's structure
+  /// [[1, 0], [r, R^T]]: alpha + 2 r.beta + r^T G r; R (beta + G r); R G R^T.
+  Mat3 inertia_to_parent(const Mat3& i) const {
+    const Vec2 r = unrotate(Vec2(origin.y(), -origin.x()));
+    const Vec2 beta = i.block<2, 1>(1, 0);
+    const Eigen::Matrix2d g = i.block<2, 2>(1, 1);
+    const Vec2 g_r = g * r;
+    const Vec2 top = rotate(beta + g_r);
+    Eigen::Matrix2d rot;
+    rot << c, s, -s, c;  // R: B -> A
+    const Eigen::Matrix2d g_a = rot * g * rot.transpose();
+    Mat3 out;
+    out(0, 0) = i(0, 0) + 2.0 * r.dot(beta) + r.dot(g_r);
+    out.block<2, 1>(1, 0) = top;
+    out.block<1, 2>(0, 1) = top.transpose();
+    out.block<2, 2>(1, 1) = g_a;
+    return out;
+  }
 };
 
 /// Spatial cross product of motions, m1 x m2 (Featherstone's crm(m1) m2), planar.
