@@ -193,14 +193,74 @@ TEST(Cli, RunWritesLogAndSummary) {
   std::string header;
   std::getline(log, header);
   EXPECT_EQ(header,
-            "time_s,hinge_1,hinge_2,hinge_3,hinge_1_rate,hinge_2_rate,hinge_3_rate,kinetic_J,"
-            "potential_J,energy_J");
+            "time_s,hinge_1,hinge_2,hinge_3,hinge_1_rate,hinge_2_rate,hinge_3_rate,com_x_m,"
+            "com_z_m,cop_x_m,kinetic_J,potential_J,energy_J");
   int rows = 0;
   for (std::string line; std::getline(log, line);) ++rows;
   EXPECT_EQ(rows, 201);
   const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
   EXPECT_EQ(j.at("completed"), true);
   EXPECT_EQ(j.at("steps"), 2000);
+}
+
+TEST(Cli, RunPaperStandPrintsTheJointAndFootTables) {
+  const fs::path out = temp_dir("paper_stand");
+  const std::string file = (kRoot / "examples" / "scenarios" / "paper_stand.yaml").string();
+  const Outcome o = run("paper_stand", "run '" + file + "' --out '" + out.string() +
+                                           "' --set duration_s=0.3");
+  ASSERT_EQ(o.exit_code, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("paper_stand: 0.3 s simulated"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("cvode"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("did not fall"), std::string::npos) << o.out;
+  // The joint table: a header, then one row per servo with three numbers.
+  for (const char* word : {"peak |torque| N*m", "tracking rms rad", "tracking max rad",
+                           "peak normal force N", "max penetration m", "bounces", "chatter"})
+    EXPECT_NE(o.out.find(word), std::string::npos) << word << "\n" << o.out;
+  for (const char* joint : {"hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"}) {
+    const std::string row_start = std::string("\n").append(joint).append(" ");
+    const auto at = o.out.find(row_start);
+    ASSERT_NE(at, std::string::npos) << joint << "\n" << o.out;
+    std::istringstream line(o.out.substr(at + 1, o.out.find('\n', at + 1) - at - 1));
+    std::string name;
+    double peak = -1, rms = -1, max = -1;
+    line >> name >> peak >> rms >> max;
+    EXPECT_FALSE(line.fail()) << joint << "\n" << o.out;
+    EXPECT_GT(peak, 0.0) << joint;
+    EXPECT_GE(max, rms) << joint;
+  }
+  for (const char* foot : {"foot_l", "foot_r"})
+    EXPECT_NE(o.out.find(std::string("\n").append(foot).append(" ")), std::string::npos) << foot;
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j.at("completed"), true);
+  EXPECT_EQ(j.at("joints").size(), 6u);
+}
+
+TEST(Cli, RunPrintsNotesAboutLeftOutKeys) {
+  const fs::path out = temp_dir("notes");
+  const std::string file = (kRoot / "tests" / "data" / "scenarios" / "short_pendulum.yaml").string();
+  const Outcome o = run("notes", "run '" + file + "' --out '" + out.string() +
+                                     "' --set integrator.type=cvode");
+  ASSERT_EQ(o.exit_code, 0) << o.out << o.err;
+  EXPECT_NE(o.out.find("note: integrator.dt_s"), std::string::npos) << o.out;
+  // A passive run reports its energy drift instead of the tables.
+  EXPECT_NE(o.out.find("energy drift"), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("peak |torque|"), std::string::npos) << o.out;
+}
+
+TEST(Cli, BadNewKeysExit2WithFileAndLine) {
+  const std::string file =
+      (kRoot / "tests" / "data" / "scenarios" / "unknown_servo_joint.yaml").string();
+  const Outcome o = run("bad_servo", "run '" + file + "' --out '" +
+                                         temp_dir("bad_servo").string() + "'");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find(file + ":7:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("elbow"), std::string::npos) << o.err;
+  const std::string stand = (kRoot / "examples" / "scenarios" / "paper_stand.yaml").string();
+  const Outcome set = run("bad_mode", "run '" + stand + "' --out '" +
+                                          temp_dir("bad_mode").string() +
+                                          "' --set ground.mode=soft");
+  EXPECT_EQ(set.exit_code, 2);
+  EXPECT_NE(set.err.find("--set ground.mode=soft"), std::string::npos) << set.err;
 }
 
 TEST(Cli, RunDefaultsToResultsFolderUnderTheWorkingDirectory) {

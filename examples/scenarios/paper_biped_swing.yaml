@@ -1,5 +1,5 @@
 # The paper's biped (examples/models/paper_biped.yaml) as a passive chain: no motors, no ground
-# (contact comes with a later issue), released at z_hip = 0.95 m with the legs apart and bent.
+# (both switched off below), released at z_hip = 0.95 m with the legs apart and bent.
 # The whole robot falls freely while its legs swing and its pelvis turns; total energy stays
 # constant, which summary.json reports as energy_drift_rel.
 #   bipedsim run examples/scenarios/paper_biped_swing.yaml
@@ -12,6 +12,8 @@ model: ../models/paper_biped.yaml
 duration_s: 2
 integrator: {type: rk4, dt_s: 1.0e-4}
 output: {rate_hz: 200}
+servos: {enabled: false}   # a passive chain (servos default to on for every actuated joint)
+ground: {enabled: false}   # falling freely (the ground defaults to on for a model with points)
 initial:
   q:
     z_hip: 0.95        # m, 10 cm above standing height

@@ -10,6 +10,7 @@ model: ../models/triple_pendulum.yaml     # relative to this file's folder
 duration_s: 10
 integrator: {type: rk4, dt_s: 1.0e-4}
 output: {rate_hz: 200}
+ground: {enabled: false}   # the tip is a model point; without a ground the chain stays passive
 initial:
   q: {hinge_1: 1.2, hinge_2: -0.5, hinge_3: 0.8}   # rad; unnamed coordinates start at 0
   qd: {}                                           # rad/s

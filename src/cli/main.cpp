@@ -4,6 +4,7 @@
 // 3 the simulation diverged (the log up to the failure is kept), 1 anything else.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -44,27 +45,70 @@ struct RunArgs {
   std::vector<std::string> sets;
 };
 
+// The per-joint and per-foot figures of a run, as a table.
+void print_tables(const RunResult& run) {
+  if (!run.joints.empty()) {
+    std::size_t width = 5;
+    for (const auto& j : run.joints) width = std::max(width, j.joint.size());
+    fmt::print("\n{:<{}} {:>16} {:>18} {:>18}\n", "joint", width, "peak |torque| N*m",
+               "tracking rms rad", "tracking max rad");
+    for (const auto& j : run.joints)
+      fmt::print("{:<{}} {:>16.4g} {:>18.3e} {:>18.3e}\n", j.joint, width, j.torque_peak_abs_Nm,
+                 j.tracking_rms_rad, j.tracking_max_rad);
+  }
+  if (!run.feet.empty()) {
+    std::size_t width = 4;
+    for (const auto& f : run.feet) width = std::max(width, f.foot.size());
+    fmt::print("\n{:<{}} {:>18} {:>20} {:>14}\n", "foot", width, "peak normal force N",
+               "max penetration m", "max slide m");
+    for (const auto& f : run.feet)
+      fmt::print("{:<{}} {:>18.5g} {:>20.3e} {:>14.3e}\n", f.foot, width, f.peak_normal_force_N,
+                 f.max_penetration_m, f.max_slide_m);
+    long long touchdowns = 0, liftoffs = 0, bounces = 0, chatter = 0;
+    for (const auto& c : run.contacts) {
+      touchdowns += c.touchdowns;
+      liftoffs += c.liftoffs;
+      bounces += c.bounces;
+      chatter += c.chatter;
+    }
+    fmt::print("contacts: {} touchdowns, {} liftoffs: {} bounces (rose > {} m), {} chatter\n",
+               touchdowns, liftoffs, bounces, kBounceHeight_m, chatter);
+  }
+  if (!run.joints.empty() || !run.feet.empty())
+    fmt::print("(over the logged samples; per contact point in summary.json)\n");
+}
+
 int cmd_run(const RunArgs& args) {
   std::vector<Override> overrides;
   for (const auto& text : args.sets) overrides.push_back(parse_override(text));
   const Scenario scenario = load_scenario(args.scenario, overrides);
+  for (const std::string& note : scenario.notes) fmt::print("note: {}\n", note);
   const std::filesystem::path out =
       args.out.empty() ? std::filesystem::path("results") / scenario.name
                        : std::filesystem::path(args.out);
   const RunResult run = run_scenario(scenario, out, overrides);
   const SimResult& sim = run.sim;
   const double simulated = sim.end_time_s - scenario.initial.time_s;
-  std::string drift = std::isfinite(run.energy_drift_rel)
-                          ? fmt::format("{:.2e} relative", run.energy_drift_rel)
-                          : fmt::format("{:.3g} J", run.energy_max_drift_J);
+  const SimOptions& o = scenario.options;
+  const std::string integrator =
+      o.integrator == IntegratorKind::cvode
+          ? fmt::format("cvode rtol {:g} atol {:g}", o.cvode.rtol, o.cvode.atol)
+          : fmt::format("{} {} s", to_string(o.integrator), o.dt_s);
+  std::string outcome;
+  if (run.passive)
+    outcome = "energy drift " + (std::isfinite(run.energy_drift_rel)
+                                     ? fmt::format("{:.2e} relative", run.energy_drift_rel)
+                                     : fmt::format("{:.3g} J", run.energy_max_drift_J));
+  else
+    outcome = run.fell ? fmt::format("FELL at t = {:.4g} s", run.fall_time_s) : "did not fall";
   if (sim.completed) {
-    fmt::print("{}: {} s simulated in {} steps ({} {} s) in {:.3g} s wall ({:.3g}x real time); "
-               "energy drift {}; {} rows in {}\n",
-               scenario.name, simulated, sim.steps, to_string(scenario.options.integrator),
-               scenario.options.dt_s, sim.wall_time_s,
-               sim.wall_time_s > 0 ? simulated / sim.wall_time_s : 0.0, drift, run.rows,
-               run.log_path.string());
+    fmt::print("{}: {:.6g} s simulated in {} steps ({}) in {:.3g} s wall ({:.3g}x real time); "
+               "{} contact events; {}; {} rows in {}\n",
+               scenario.name, simulated, sim.steps, integrator, sim.wall_time_s,
+               sim.wall_time_s > 0 ? simulated / sim.wall_time_s : 0.0, sim.guard_events,
+               outcome, run.rows, run.log_path.string());
     if (!sim.plan.note.empty()) fmt::print("note: {}\n", sim.plan.note);
+    print_tables(run);
     std::fflush(stdout);
     return kExitOk;
   }
@@ -216,13 +260,20 @@ int main_impl(int argc, char** argv) {
       ->type_name("DIR");
   run->add_option("--set", run_args.sets,
                   "Override a scenario key before it is read, as a dotted path and a YAML\n"
-                  "value; repeatable. E.g. --set integrator.dt_s=5e-5 --set initial.q.hip_l=0.3")
+                  "value; repeatable. E.g. --set duration_s=0.5 --set initial.q.hip_l=0.3\n"
+                  "--set ground.mode=no_pull --set servos.joints.ankle_r.gains.kp=300")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);  // one KEY=VALUE per --set, so the scenario is never swallowed
   run->footer(
-      "log.csv columns: time_s, every q by coordinate name, every qd as <name>_rate,\n"
-      "kinetic_J, potential_J, energy_J. Numbers round-trip exactly.\n"
-      "summary.json: completed, diverged, message, steps, duration_s, wall_time_s, energy drift.");
+      "log.csv columns: time_s, every q by coordinate name, every qd as <name>_rate; per servo\n"
+      "<joint>_desired_rad, <joint>_torque_Nm; per contact point <point>_fz_N, <point>_z_m,\n"
+      "<point>_contact; per foot <foot>_fx_N, <foot>_slide_m, <foot>_contact, <foot>_signal;\n"
+      "com_x_m, com_z_m, cop_x_m (nan when nothing pushes), kinetic_J, potential_J, energy_J.\n"
+      "Numbers round-trip exactly.\n"
+      "summary.json: completed, fell, fall_time_s, duration_s, joints (torque, tracking),\n"
+      "feet (peak force, penetration, slide), contacts (touchdowns, liftoffs, bounces,\n"
+      "chatter), events, integrator, wall_time_s, energy drift (passive robots only).\n"
+      "The format: docs/scenario_format.md.");
 
   DynamicsArgs dyn_args;
   auto* dyn = app.add_subcommand(

@@ -1,5 +1,6 @@
 #include "scenario/runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -7,20 +8,52 @@
 #include "dynamics/dynamics.hpp"
 #include "report/csv.hpp"
 #include "report/json.hpp"
-#include "sim/system.hpp"
 
 namespace bipedsim {
+namespace {
 
-std::vector<std::string> log_columns(const Model& model) {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const std::string& point_name(const RobotSystem& system, int contact_point) {
+  const auto& layout = system.contact_layout();
+  return system.setup().model->spec().points[layout.points[contact_point].point].name;
+}
+
+// A number for the summary, or null when it is not finite.
+Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+}  // namespace
+
+std::vector<std::string> log_columns(const RobotSystem& system) {
+  const Model& model = *system.setup().model;
+  const auto& layout = system.contact_layout();
   std::vector<std::string> names{"time_s"};
   for (const auto& n : model.coordinate_names()) names.push_back(n);
   for (const auto& n : model.coordinate_names()) names.push_back(n + "_rate");
-  for (const char* n : {"kinetic_J", "potential_J", "energy_J"}) names.emplace_back(n);
+  for (const JointServo& s : system.setup().servos) {
+    names.push_back(s.joint + "_desired_rad");
+    names.push_back(s.joint + "_torque_Nm");
+  }
+  for (std::size_t p = 0; p < layout.points.size(); ++p) {
+    const std::string& n = point_name(system, static_cast<int>(p));
+    names.push_back(n + "_fz_N");
+    names.push_back(n + "_z_m");
+    names.push_back(n + "_contact");
+  }
+  for (const auto& foot : layout.feet) {
+    names.push_back(foot.name + "_fx_N");
+    names.push_back(foot.name + "_slide_m");
+    names.push_back(foot.name + "_contact");
+    names.push_back(foot.name + "_signal");
+  }
+  for (const char* n :
+       {"com_x_m", "com_z_m", "cop_x_m", "kinetic_J", "potential_J", "energy_J"})
+    names.emplace_back(n);
   std::set<std::string> seen;
   for (const auto& n : names)
     if (!seen.insert(n).second)
       throw InputError(model.spec().where,
-                       "coordinate names give the log two columns named '" + n + "'");
+                       "the model's names give the log two columns named '" + n + "'");
   return names;
 }
 
@@ -37,83 +70,265 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
   RunResult run;
   run.log_path = output_dir / "log.csv";
   run.summary_path = output_dir / "summary.json";
+  run.passive = scenario.passive();
+  run.fall_time_s = kNaN;
   // Results of an earlier run in this folder must not pass for this run's.
   std::filesystem::remove(run.log_path, ec);
   std::filesystem::remove(run.summary_path, ec);
 
-  CsvWriter csv(run.log_path);
-  csv.header(log_columns(model));
+  RobotSystem system(scenario.setup);
+  const ContactLayout& layout = system.contact_layout();
+  const ContactStateLayout& cs = system.contact_state();
+  const std::vector<JointServo>& servos = system.setup().servos;
+  const int npoints = static_cast<int>(layout.points.size());
+  const int nfeet = static_cast<int>(layout.feet.size());
 
-  DynamicsData energy_data(model);
-  std::vector<double> row(static_cast<std::size_t>(1 + 2 * nq + 3));
+  SimState state = scenario.initial;
+  if (state.q.size() != nq || state.z.size() != system.nz() ||
+      static_cast<int>(state.mode.size()) != system.nmode())
+    state = system.initial_state(scenario.initial.time_s, scenario.initial.q, scenario.initial.qd);
+
+  const std::vector<std::string> columns = log_columns(system);
+  CsvWriter csv(run.log_path);
+  csv.header(columns);
+  std::vector<double> row(columns.size());
+  RobotOutputs out = system.make_outputs();
+
+  // Figures gathered sample by sample (constant memory).
+  for (const JointServo& s : servos) {
+    JointStats j;
+    j.joint = s.joint;
+    j.torque_min_Nm = std::numeric_limits<double>::infinity();
+    j.torque_max_Nm = -std::numeric_limits<double>::infinity();
+    run.joints.push_back(j);
+  }
+  std::vector<double> tracking_sq(servos.size(), 0.0);
+  for (const auto& f : layout.feet) run.feet.push_back(FootStats{f.name});
+  for (int p = 0; p < npoints; ++p) run.contacts.push_back(ContactStats{point_name(system, p)});
+  struct Airborne {
+    bool active = false;   // lifted off (a guard event) and not yet touched down
+    bool counted = false;  // already counted as a bounce
+  };
+  std::vector<Airborne> airborne(static_cast<std::size_t>(npoints));
+  auto rise = [&](int p, double height) {
+    Airborne& a = airborne[p];
+    if (!a.active) return;
+    ContactStats& c = run.contacts[p];
+    c.max_rise_after_touchdown_m = std::max(c.max_rise_after_touchdown_m, height);
+    if (!a.counted && height > kBounceHeight_m) {
+      ++c.bounces;
+      a.counted = true;
+    }
+  };
+  auto settle = [&](int p) {  // ends a liftoff: chatter if it never rose above the bounce height
+    Airborne& a = airborne[p];
+    if (a.active && !a.counted) ++run.contacts[p].chatter;
+    a = Airborne{};
+  };
+
   double max_kinetic = 0.0;
-  bool first = true;
+  long long samples = 0;
+  const FallCriteria& fall = scenario.fall;
   auto sink = [&](const SimState& s) {
-    forward_kinematics(model, s.q, s.qd, energy_data);
-    const double kinetic = kinetic_energy(model, energy_data);
-    const double potential = potential_energy(model, energy_data);
-    const double energy = kinetic + potential;
+    system.evaluate(s.time_s, s, out);
+    const double energy = out.kinetic_J + out.potential_J;
     std::size_t k = 0;
     row[k++] = s.time_s;
     for (int i = 0; i < nq; ++i) row[k++] = s.q[i];
     for (int i = 0; i < nq; ++i) row[k++] = s.qd[i];
-    row[k++] = kinetic;
-    row[k++] = potential;
+    for (std::size_t i = 0; i < servos.size(); ++i) {
+      row[k++] = out.desired_rad[i];
+      row[k++] = out.torque_Nm[i];
+    }
+    for (int p = 0; p < npoints; ++p) {
+      row[k++] = out.contact.normal_N[p];
+      row[k++] = out.contact.height_m[p];
+      row[k++] = s.mode[cs.in_contact(p)] ? 1.0 : 0.0;
+    }
+    for (int f = 0; f < nfeet; ++f) {
+      row[k++] = out.contact.friction_N[f];
+      row[k++] = out.contact.slide_m[f];
+      row[k++] = foot_in_contact(layout, cs, s.mode, f) ? 1.0 : 0.0;
+      row[k++] = s.mode[cs.signal(f)] ? 1.0 : 0.0;
+    }
+    row[k++] = out.com_m.x();
+    row[k++] = out.com_m.y();
+    row[k++] = out.cop_x_m;
+    row[k++] = out.kinetic_J;
+    row[k++] = out.potential_J;
     row[k++] = energy;
     csv.row(row);
-    if (first) {
-      run.energy_initial_J = energy;
-      first = false;
+
+    for (std::size_t i = 0; i < servos.size(); ++i) {
+      JointStats& j = run.joints[i];
+      const double tau = out.torque_Nm[i];
+      const double error = out.desired_rad[i] - s.q[servos[i].coordinate];
+      j.torque_min_Nm = std::min(j.torque_min_Nm, tau);
+      j.torque_max_Nm = std::max(j.torque_max_Nm, tau);
+      j.torque_peak_abs_Nm = std::max(j.torque_peak_abs_Nm, std::abs(tau));
+      j.tracking_max_rad = std::max(j.tracking_max_rad, std::abs(error));
+      tracking_sq[i] += error * error;
     }
+    for (int f = 0; f < nfeet; ++f) {
+      FootStats& foot = run.feet[f];
+      foot.peak_normal_force_N = std::max(foot.peak_normal_force_N, out.contact.normal_total_N[f]);
+      foot.max_slide_m = std::max(foot.max_slide_m, std::abs(out.contact.slide_m[f]));
+      for (int p : layout.feet[f].points)
+        if (s.mode[cs.in_contact(p)])
+          foot.max_penetration_m = std::max(foot.max_penetration_m, -out.contact.height_m[p]);
+    }
+    for (int p = 0; p < npoints; ++p) {
+      if (!airborne[p].active) continue;
+      if (!s.mode[cs.signal(layout.points[p].foot)])
+        settle(p);  // the signal took the foot off the ground: no longer a liftoff to judge
+      else
+        rise(p, out.contact.height_m[p]);
+    }
+    if (!run.fell) {
+      const bool low = fall.base_z >= 0 && fall.min_hip_height_m &&
+                       s.q[fall.base_z] < *fall.min_hip_height_m;
+      const bool tipped = fall.base_pitch >= 0 && fall.max_pitch_rad &&
+                          std::abs(s.q[fall.base_pitch]) > *fall.max_pitch_rad;
+      if (low || tipped) {
+        run.fell = true;
+        run.fall_time_s = s.time_s;
+      }
+    }
+    if (samples == 0) run.energy_initial_J = energy;
+    ++samples;
     run.energy_final_J = energy;
-    run.energy_max_drift_J = std::max(run.energy_max_drift_J, std::abs(energy - run.energy_initial_J));
-    max_kinetic = std::max(max_kinetic, kinetic);
+    run.energy_max_drift_J =
+        std::max(run.energy_max_drift_J, std::abs(energy - run.energy_initial_J));
+    max_kinetic = std::max(max_kinetic, out.kinetic_J);
   };
 
-  PassiveSystem system(model);
-  SimState state = scenario.initial;
-  run.sim = simulate(system, state, scenario.options, sink);
+  DynamicsData event_data(model);
+  auto on_event = [&](const GuardEvent& e, const SimState& s) {
+    if (e.guard < 0 || e.guard >= npoints) return;
+    forward_kinematics(model, s.q, s.qd, event_data);
+    for (int p = 0; p < npoints; ++p) {
+      if (!airborne[p].active) continue;
+      const auto& at = layout.points[p].at;
+      rise(p, point_position(event_data, at.link, at.position_m).y());
+    }
+    ContactStats& c = run.contacts[e.guard];
+    if (e.direction < 0) {
+      ++c.touchdowns;
+      settle(e.guard);
+    } else if (e.direction > 0) {
+      ++c.liftoffs;
+      airborne[e.guard] = Airborne{true, false};
+    }
+  };
+
+  run.sim = simulate(system, state, scenario.options, sink, on_event);
+  for (int p = 0; p < npoints; ++p) settle(p);
   run.rows = static_cast<long long>(csv.rows());
   csv.commit();
 
+  for (std::size_t i = 0; i < servos.size(); ++i)
+    run.joints[i].tracking_rms_rad =
+        samples > 0 ? std::sqrt(tracking_sq[i] / static_cast<double>(samples)) : 0.0;
   run.energy_scale_J = std::max(std::abs(run.energy_initial_J), max_kinetic);
-  run.energy_drift_rel = run.energy_scale_J > 0.0
+  run.energy_drift_rel = run.passive && run.energy_scale_J > 0.0
                              ? run.energy_max_drift_J / run.energy_scale_J
-                             : std::numeric_limits<double>::quiet_NaN();
+                             : kNaN;
 
   const SimResult& sim = run.sim;
+  const bool cvode = scenario.options.integrator == IntegratorKind::cvode;
   Json summary;
   summary["scenario"] = scenario.name;
   summary["scenario_file"] = scenario.file.string();
   summary["model"] = model.name();
   summary["model_file"] = scenario.model_path.string();
+  summary["trajectory_file"] =
+      scenario.trajectory_path.empty() ? Json(nullptr) : Json(scenario.trajectory_path.string());
   Json sets = Json::array();
   for (const Override& o : overrides) sets.push_back(o.key + "=" + o.value);
   summary["overrides"] = sets;
+  Json notes = Json::array();
+  for (const std::string& n : scenario.notes) notes.push_back(n);
+  summary["notes"] = notes;
   summary["completed"] = sim.completed;
   summary["diverged"] = sim.diverged;
+  summary["fell"] = run.fell;
+  summary["fall_time_s"] = number_or_null(run.fall_time_s);
   summary["message"] = sim.message;
   summary["integrator"] = std::string(to_string(scenario.options.integrator));
-  summary["dt_s"] = scenario.options.dt_s;
+  summary["dt_s"] = cvode ? Json(nullptr) : Json(scenario.options.dt_s);
+  if (cvode) {
+    Json c;
+    c["rtol"] = scenario.options.cvode.rtol;
+    c["atol"] = scenario.options.cvode.atol;
+    c["max_step_s"] = scenario.options.cvode.max_step_s;  // 0: no limit
+    summary["cvode"] = c;
+  } else {
+    summary["cvode"] = nullptr;
+  }
+  summary["cvode_steps"] = cvode ? Json(sim.steps) : Json(nullptr);
   summary["duration_s"] = sim.plan.duration_s;
   summary["duration_requested_s"] = scenario.options.duration_s;
   summary["end_time_s"] = sim.end_time_s;
   summary["steps"] = sim.steps;
   summary["steps_planned"] = sim.plan.steps;
+  summary["events"] = sim.guard_events;
+  summary["scheduled_events"] = sim.scheduled_events;
   summary["output_rate_hz"] = sim.plan.output_rate_hz;
   summary["rows"] = run.rows;
   summary["wall_time_s"] = sim.wall_time_s;
   summary["realtime_factor"] =
       sim.wall_time_s > 0.0 ? (sim.end_time_s - scenario.initial.time_s) / sim.wall_time_s
-                            : std::numeric_limits<double>::quiet_NaN();
+                            : kNaN;
+
+  Json joints = Json::object();
+  for (const JointStats& j : run.joints) {
+    Json o;
+    o["torque_min_Nm"] = j.torque_min_Nm;
+    o["torque_max_Nm"] = j.torque_max_Nm;
+    o["torque_peak_abs_Nm"] = j.torque_peak_abs_Nm;
+    o["tracking_rms_rad"] = j.tracking_rms_rad;
+    o["tracking_max_rad"] = j.tracking_max_rad;
+    joints[j.joint] = o;
+  }
+  summary["joints"] = joints;
+  Json feet = Json::object();
+  for (const FootStats& f : run.feet) {
+    Json o;
+    o["peak_normal_force_N"] = f.peak_normal_force_N;
+    o["max_penetration_m"] = f.max_penetration_m;
+    o["max_slide_m"] = f.max_slide_m;
+    feet[f.foot] = o;
+  }
+  summary["feet"] = feet;
+  Json contacts = Json::object();
+  for (const ContactStats& c : run.contacts) {
+    Json o;
+    o["touchdowns"] = c.touchdowns;
+    o["liftoffs"] = c.liftoffs;
+    o["bounces"] = c.bounces;
+    o["chatter"] = c.chatter;
+    o["max_rise_after_touchdown_m"] = c.max_rise_after_touchdown_m;
+    contacts[c.point] = o;
+  }
+  summary["contacts"] = contacts;
+  summary["stats_note"] =
+      "joints and feet: over the logged samples (output.rate_hz); contacts: touchdowns and "
+      "liftoffs are guard events (signal switches not counted); a bounce is a liftoff after "
+      "which the point rose more than 1 mm (log samples and events), else chatter";
+
+  summary["passive"] = run.passive;
   summary["energy_initial_J"] = run.energy_initial_J;
   summary["energy_final_J"] = run.energy_final_J;
   summary["energy_max_drift_J"] = run.energy_max_drift_J;
   summary["energy_scale_J"] = run.energy_scale_J;
-  summary["energy_drift_rel"] = run.energy_drift_rel;  // null when the scale is 0
+  summary["energy_drift_rel"] = number_or_null(run.energy_drift_rel);
   summary["energy_note"] =
-      "sampled at the output rate; drift = max |E - E0|, relative to max(|E0|, max kinetic)";
+      run.passive
+          ? "sampled at the output rate; drift = max |E - E0|, relative to max(|E0|, max kinetic)"
+          : "not a conservation check: servos, ground or pushes add and remove energy, so "
+            "energy_drift_rel is null";
   summary["log"] = "log.csv";
+  summary["log_note"] = "cop_x_m is nan when no contact point pushes";
   write_json_file(run.summary_path, summary);
   return run;
 }

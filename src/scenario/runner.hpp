@@ -1,30 +1,67 @@
 #pragma once
-// The scenario runner: simulates a Scenario and writes its results to a folder.
+// The scenario runner: simulates a Scenario's RobotSystem and writes its results to a folder.
+// docs/scenario_format.md lists every column and field; in short:
 //
-//   DIR/log.csv       one row per output sample. Columns:
-//                       time_s                     time, s
-//                       <coordinate>               every q by coordinate name (m or rad)
-//                       <coordinate>_rate          every qd (m/s or rad/s)
-//                       kinetic_J, potential_J, energy_J   (potential zero at z = 0)
-//                     numbers in shortest round-trip form: parsing gives back the exact doubles,
-//                     so a logged state can be used to restart a run bit for bit.
-//   DIR/summary.json  completed, diverged, message, duration and step figures, wall time and the
-//                     energy drift (see RunResult).
+//   DIR/log.csv       one row per output sample, streamed (memory does not grow with the run):
+//                       time_s
+//                       <coordinate>, <coordinate>_rate          every q and qd (m, rad, m/s, rad/s)
+//                       <joint>_desired_rad, <joint>_torque_Nm   per servo
+//                       <point>_fz_N, <point>_z_m, <point>_contact   per contact point
+//                       <foot>_fx_N, <foot>_slide_m, <foot>_contact, <foot>_signal   per foot
+//                       com_x_m, com_z_m, cop_x_m                 (cop is "nan" when nothing pushes)
+//                       kinetic_J, potential_J, energy_J          (potential zero at z = 0)
+//                     numbers in shortest round-trip form: parsing gives back the exact doubles.
+//   DIR/summary.json  completed, fell, duration_s, joints, feet, contacts, ... (see RunResult).
 // Both are written under a temporary name (<file>.partial) and renamed when the run ends; a run
-// that diverged keeps its log up to the last finite state and says completed: false.
+// that diverged keeps its log up to the last finite state and says completed: false. A robot
+// that falls is not stopped: the run completes and says fell: true.
 #include <filesystem>
+#include <string>
 #include <vector>
 
+#include "scenario/robot_system.hpp"
 #include "scenario/scenario.hpp"
 
 namespace bipedsim {
 
-/// What a scenario run did, with the energy figures of the log.
+/// A point "bounces" when, after a liftoff, it rises more than this above the ground before it
+/// touches down again; a liftoff that stays below is "chatter" (../shared/PAPER_BIPED.md).
+inline constexpr double kBounceHeight_m = 1e-3;
+
+/// Per servo joint, over the logged samples.
+struct JointStats {
+  std::string joint;
+  double torque_min_Nm = 0.0, torque_max_Nm = 0.0, torque_peak_abs_Nm = 0.0;
+  double tracking_rms_rad = 0.0;  ///< rms of desired - angle
+  double tracking_max_rad = 0.0;  ///< max |desired - angle|
+};
+
+/// Per foot (a body with contact points), over the logged samples.
+struct FootStats {
+  std::string foot;
+  double peak_normal_force_N = 0.0;  ///< max over samples of the sum over its points
+  double max_penetration_m = 0.0;    ///< max over its points in contact of -z, >= 0
+  double max_slide_m = 0.0;          ///< max |friction point x - latched anchor|
+};
+
+/// Per contact point, from the guard events and the log samples.
+struct ContactStats {
+  std::string point;
+  long long touchdowns = 0, liftoffs = 0;
+  long long bounces = 0;  ///< liftoffs after which the point rose above kBounceHeight_m
+  long long chatter = 0;  ///< liftoffs after which it did not (bounces + chatter = liftoffs)
+  double max_rise_after_touchdown_m = 0.0;  ///< highest point between a liftoff and the next touchdown
+};
+
+/// What a scenario run did, with the figures of the log.
 struct RunResult {
   SimResult sim;
   std::filesystem::path log_path;
   std::filesystem::path summary_path;
   long long rows = 0;              ///< data rows in log.csv
+  bool passive = false;            ///< Scenario::passive(): the energy figures mean conservation
+  bool fell = false;
+  double fall_time_s = 0.0;        ///< first logged sample that met the fall criteria (NaN: none)
   double energy_initial_J = 0.0;
   double energy_final_J = 0.0;     ///< at the last logged sample
   double energy_max_drift_J = 0.0; ///< max over samples of |E - E0|
@@ -32,11 +69,16 @@ struct RunResult {
   /// alone can be near zero (potential energy is zero at z = 0, an arbitrary level), while the
   /// kinetic energy is what the motion exchanges; 0 only for a robot at rest with E0 = 0.
   double energy_scale_J = 0.0;
-  double energy_drift_rel = 0.0;   ///< energy_max_drift_J / energy_scale_J (NaN when scale is 0)
+  /// energy_max_drift_J / energy_scale_J; NaN when the scale is 0 or the robot is not passive
+  /// (servos, ground and pushes add and remove energy: the drift is no conservation check).
+  double energy_drift_rel = 0.0;
+  std::vector<JointStats> joints;
+  std::vector<FootStats> feet;
+  std::vector<ContactStats> contacts;
 };
 
-/// Column names of log.csv for a model (see above).
-std::vector<std::string> log_columns(const Model& model);
+/// Column names of log.csv for a system (see above). Throws InputError on a duplicate name.
+std::vector<std::string> log_columns(const RobotSystem& system);
 
 /// Runs the scenario and writes DIR/log.csv and DIR/summary.json (making DIR if needed).
 /// `overrides` are only recorded in the summary. Throws InputError when DIR cannot be written.

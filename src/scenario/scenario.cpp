@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -22,9 +24,14 @@ namespace {
 // The format's keys, as a tree: what --set paths may name and what each map may hold.
 struct KeySpec {
   std::string_view name;
-  enum class Kind { value, map, any_names } kind;  // any_names: keys are coordinate names
-  std::vector<KeySpec> children;
+  // map: fixed keys (children); names: keys are names checked against the model (joint or
+  // coordinate names), each holding children[0] or, without children, a value; list: a YAML
+  // sequence whose entries are children[0].
+  enum class Kind { value, map, names, list } kind = Kind::value;
+  std::vector<KeySpec> children = {};
+  const KeySpec* element() const { return children.empty() ? nullptr : &children.front(); }
 };
+using Kind = KeySpec::Kind;
 
 const KeySpec& child_spec(const KeySpec& spec, std::string_view name) {
   for (const KeySpec& c : spec.children)
@@ -32,22 +39,38 @@ const KeySpec& child_spec(const KeySpec& spec, std::string_view name) {
   throw std::logic_error("scenario format has no key " + std::string(name));
 }
 
+KeySpec gains_spec() { return {"gains", Kind::map, {{"kp"}, {"kd"}, {"ki"}}}; }
+
 // clang-format off
-const KeySpec kFormat{"", KeySpec::Kind::map, {
-    {"name", KeySpec::Kind::value, {}},
-    {"description", KeySpec::Kind::value, {}},
-    {"model", KeySpec::Kind::value, {}},
-    {"gravity_mps2", KeySpec::Kind::value, {}},
-    {"duration_s", KeySpec::Kind::value, {}},
-    {"integrator", KeySpec::Kind::map, {
-        {"type", KeySpec::Kind::value, {}},
-        {"dt_s", KeySpec::Kind::value, {}}}},
-    {"output", KeySpec::Kind::map, {
-        {"rate_hz", KeySpec::Kind::value, {}}}},
-    {"initial", KeySpec::Kind::map, {
-        {"q", KeySpec::Kind::any_names, {}},
-        {"qd", KeySpec::Kind::any_names, {}}}},
-}};
+const KeySpec& format_spec() {
+  static const KeySpec spec{"", Kind::map, {
+      {"name"},
+      {"description"},
+      {"model"},
+      {"gravity_mps2"},
+      {"duration_s"},
+      {"integrator", Kind::map, {{"type"}, {"dt_s"}, {"rtol"}, {"atol"}, {"max_step_s"}}},
+      {"output", Kind::map, {{"rate_hz"}}},
+      {"initial", Kind::map, {{"q", Kind::names}, {"qd", Kind::names}}},
+      {"trajectory", Kind::map, {{"file"}, {"interpolation"}}},
+      {"servos", Kind::map, {
+          {"enabled"},
+          gains_spec(),
+          {"torque_limit_Nm"},
+          {"joints", Kind::names, {
+              {"*", Kind::map, {{"enabled"}, gains_spec(), {"torque_limit_Nm"}, {"hold_rad"}}}}}}},
+      {"ground", Kind::map, {
+          {"enabled"},
+          {"mode"},
+          gains_spec(),
+          {"friction", Kind::map, {gains_spec(), {"coulomb_mu"}}}}},
+      {"events", Kind::list, {{"*", Kind::map, {{"time_s"}, {"foot"}, {"contact"}}}}},
+      {"pushes", Kind::list, {
+          {"*", Kind::map, {{"body"}, {"point_m"}, {"force_N"}, {"start_s"}, {"end_s"}}}}},
+      {"fall", Kind::map, {{"min_hip_height_m"}, {"max_pitch_rad"}}},
+  }};
+  return spec;
+}
 // clang-format on
 
 std::string key_list(const KeySpec& spec) {
@@ -57,6 +80,12 @@ std::string key_list(const KeySpec& spec) {
     text += child.name;
   }
   return text;
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text.empty() ? "(none)" : text;
 }
 
 std::vector<std::string> split_path(const std::string& path) {
@@ -71,11 +100,26 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
+bool is_index(const std::string& text) {
+  return !text.empty() && text.size() < 10 &&
+         std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
   return "'" + node.Scalar() + "'";
+}
+
+bool absent(const YAML::Node& node) { return !node.IsDefined() || node.IsNull(); }
+
+using Entries = std::vector<std::pair<YAML::Node, YAML::Node>>;
+
+YAML::Node find(const Entries& list, std::string_view key) {
+  for (const auto& [k, v] : list)
+    if (k.Scalar() == key) return v;
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -85,20 +129,32 @@ class Reader {
   Reader(std::string file, const std::vector<Override>& overrides)
       : file_(std::move(file)), overrides_(overrides) {}
 
+  // The --set that wrote the value at `path` (the last one wins), or nullptr.
+  const Override* override_of(const std::string& path) const {
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+      if (path == it->key || path.starts_with(it->key + ".")) return &*it;
+    return nullptr;
+  }
+  bool from_override(const std::string& path) const { return override_of(path) != nullptr; }
+
   // Where the node at `path` came from: the --set that wrote it, or its place in the file.
   SourceLocation at(const YAML::Node& node, const std::string& path) const {
-    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
-      if (path == it->key || path.starts_with(it->key + "."))
-        return SourceLocation{"--set " + it->key + "=" + it->value, 0, 0};
-    }
+    if (const Override* o = override_of(path))
+      return SourceLocation{"--set " + o->key + "=" + o->value, 0, 0};
     SourceLocation where{file_, 0, 0};
     if (node.IsDefined()) {
       const YAML::Mark mark = node.Mark();
       if (!mark.is_null()) {
         where.line = mark.line + 1;
         where.column = mark.column + 1;
+        return where;
       }
     }
+    // A map an override made on its way to its key (e.g. servos.joints.elbow for
+    // --set servos.joints.elbow.gains.kp=1) has no place in the file: name the override.
+    for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it)
+      if (!path.empty() && it->key.starts_with(path + "."))
+        return SourceLocation{"--set " + it->key + "=" + it->value, 0, 0};
     return where;
   }
 
@@ -108,21 +164,23 @@ class Reader {
   }
 
   // The entries of a map, keys checked against `spec` (unknown and repeated keys are errors).
-  std::vector<std::pair<YAML::Node, YAML::Node>> entries(const YAML::Node& map,
-                                                         const std::string& path,
-                                                         const KeySpec* spec) const {
+  Entries entries(const YAML::Node& map, const std::string& path, const KeySpec* spec) const {
     const std::string what = path.empty() ? "the scenario" : "'" + path + "'";
     if (!map.IsMap()) fail(map, path, what + " must be a map of keys, got " + describe(map));
-    std::vector<std::pair<YAML::Node, YAML::Node>> result;
+    Entries result;
     for (auto it = map.begin(); it != map.end(); ++it) {
       const YAML::Node key = it->first;
       const std::string key_path = join(path, key.IsScalar() ? key.Scalar() : "?");
       if (!key.IsScalar()) fail(key, path, "a key must be a plain name, got " + describe(key));
       for (const auto& seen : result) {
-        if (seen.first.Scalar() == key.Scalar())
-          fail(key, key_path,
-               fmt::format("duplicate key '{}' (first given at line {})", key.Scalar(),
-                           at(seen.first, key_path).line));
+        if (seen.first.Scalar() != key.Scalar()) continue;
+        // Two keys in one map are the file's doing even when --set wrote the value.
+        const std::string message = fmt::format("duplicate key '{}' (first given at line {})",
+                                                key.Scalar(), seen.first.Mark().line + 1);
+        if (!key.Mark().is_null())
+          throw InputError(SourceLocation{file_, key.Mark().line + 1, key.Mark().column + 1},
+                           message);
+        fail(key, key_path, message);
       }
       if (spec != nullptr) {
         const bool known = std::any_of(spec->children.begin(), spec->children.end(),
@@ -135,6 +193,23 @@ class Reader {
       result.emplace_back(key, it->second);
     }
     return result;
+  }
+
+  // An optional section: absent or null is empty.
+  Entries section(const YAML::Node& map, const std::string& path, const KeySpec* spec) const {
+    if (absent(map)) return {};
+    return entries(map, path, spec);
+  }
+
+  // The entries of an optional list (absent or null: none).
+  std::vector<YAML::Node> list(const YAML::Node& node, const std::string& path) const {
+    std::vector<YAML::Node> items;
+    if (absent(node)) return items;
+    if (!node.IsSequence())
+      fail(node, path, fmt::format("'{}' must be a list (- item, or [a, b]), got {}", path,
+                                   describe(node)));
+    for (std::size_t i = 0; i < node.size(); ++i) items.push_back(node[i]);
+    return items;
   }
 
   double number(const YAML::Node& node, const std::string& path) const {
@@ -161,9 +236,51 @@ class Reader {
     return value;
   }
 
+  double non_negative(const YAML::Node& node, const std::string& path) const {
+    const double value = number(node, path);
+    if (!(value >= 0.0))
+      fail(node, path, fmt::format("'{}' must be >= 0, got {}", path, value));
+    return value;
+  }
+
+  // null (or absent) -> nullopt; else a positive number.
+  std::optional<double> positive_or_null(const YAML::Node& node, const std::string& path) const {
+    if (absent(node)) return std::nullopt;
+    return positive(node, path);
+  }
+
   std::string text(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) fail(node, path, "'" + path + "' must be a text, got " + describe(node));
     return node.Scalar();
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& path) const {
+    if (node.IsScalar()) {
+      const std::string& t = node.Scalar();
+      if (t == "true" || t == "True" || t == "TRUE" || t == "yes" || t == "on") return true;
+      if (t == "false" || t == "False" || t == "FALSE" || t == "no" || t == "off") return false;
+    }
+    fail(node, path, fmt::format("'{}' must be true or false, got {}", path, describe(node)));
+  }
+
+  Vec2 vec2(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsSequence() || node.size() != 2)
+      fail(node, path, fmt::format("'{}' must be a list of two numbers [x, z], got {}", path,
+                                   node.IsSequence() ? fmt::format("{} items", node.size())
+                                                     : describe(node)));
+    return Vec2(number(node[0], path + ".0"), number(node[1], path + ".1"));
+  }
+
+  // A gains map {kp, kd, ki}: keys not given keep `base`; each finite and >= 0.
+  PidGains gains(const YAML::Node& node, const std::string& path, PidGains base) const {
+    for (const auto& [key, value] : section(node, path, &gains_spec_)) {
+      const std::string p = path + "." + key.Scalar();
+      const double v = non_negative(value, p);
+      if (key.Scalar() == "kp") base.kp = v;
+      if (key.Scalar() == "kd") base.kd = v;
+      if (key.Scalar() == "ki") base.ki = v;
+    }
+    return base;
   }
 
   static std::string join(const std::string& path, const std::string& key) {
@@ -175,77 +292,423 @@ class Reader {
  private:
   std::string file_;
   const std::vector<Override>& overrides_;
+  KeySpec gains_spec_ = gains_spec();
 };
 
-// Checks an override's path against the format; throws InputError naming it.
-void check_override_path(const Override& o) {
+// Checks an override's path against the format; throws InputError naming it. Returns, for each
+// part of the path, the spec of the node that part names (nullptr: a plain value).
+std::vector<const KeySpec*> check_override_path(const Override& o) {
   const SourceLocation where{"--set " + o.key + "=" + o.value, 0, 0};
   const std::vector<std::string> parts = split_path(o.key);
-  const KeySpec* spec = &kFormat;
+  const KeySpec* spec = &format_spec();
+  std::vector<const KeySpec*> specs;
   std::string walked;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string& part = parts[i];
+  for (const std::string& part : parts) {
     if (part.empty()) throw InputError(where, "'" + o.key + "' has an empty key between dots");
-    if (spec->kind == KeySpec::Kind::any_names) {
-      if (i + 1 != parts.size())
-        throw InputError(where, fmt::format("unknown key path '{}': '{}.{}' takes a number", o.key,
-                                            walked, part));
-      return;  // a coordinate name: checked against the model when the tree is read
-    }
-    if (spec->kind == KeySpec::Kind::value)
-      throw InputError(where,
-                       fmt::format("unknown key path '{}': '{}' takes a value, not keys", o.key,
-                                   walked));
+    if (spec == nullptr || spec->kind == Kind::value)
+      throw InputError(where, fmt::format("unknown key path '{}': '{}' takes a value, not keys",
+                                          o.key, walked));
     const KeySpec* next = nullptr;
-    for (const KeySpec& child : spec->children)
-      if (child.name == part) next = &child;
-    if (next == nullptr)
-      throw InputError(where, fmt::format("unknown key path '{}': '{}' is not a key of {}; "
-                                          "expected one of: {}",
-                                          o.key, part,
-                                          walked.empty() ? "the scenario" : "'" + walked + "'",
-                                          key_list(*spec)));
+    switch (spec->kind) {
+      case Kind::map:
+        for (const KeySpec& child : spec->children)
+          if (child.name == part) next = &child;
+        if (next == nullptr)
+          throw InputError(where,
+                           fmt::format("unknown key path '{}': '{}' is not a key of {}; "
+                                       "expected one of: {}",
+                                       o.key, part,
+                                       walked.empty() ? "the scenario" : "'" + walked + "'",
+                                       key_list(*spec)));
+        break;
+      case Kind::names:  // a joint or coordinate name: checked against the model when read
+        next = spec->element();
+        break;
+      case Kind::list:
+        if (!is_index(part))
+          throw InputError(where, fmt::format("unknown key path '{}': '{}' is a list; expected "
+                                              "an entry number (0, 1, ...) after it, got '{}'",
+                                              o.key, walked, part));
+        next = spec->element();
+        break;
+      case Kind::value:
+        break;
+    }
     walked = Reader::join(walked, part);
+    specs.push_back(next);
     spec = next;
   }
+  return specs;
 }
 
-// Writes an override into the tree, making the maps on its path as needed.
-void apply_override(YAML::Node& root, const Override& o) {
+// Writes an override into the tree, making the maps and lists on its path as needed.
+void apply_override(YAML::Node& root, const Override& o, const std::vector<const KeySpec*>& specs) {
+  const SourceLocation where{"--set " + o.key + "=" + o.value, 0, 0};
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception& e) {
-    throw InputError(SourceLocation{"--set " + o.key + "=" + o.value, 0, 0},
-                     "the value is not valid YAML: " + e.msg);
+    throw InputError(where, "the value is not valid YAML: " + e.msg);
   }
   const std::vector<std::string> parts = split_path(o.key);
   YAML::Node current = root;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node child = current[parts[i]];
-    if (!child.IsMap()) {
-      current[parts[i]] = YAML::Node(YAML::NodeType::Map);
+  std::string walked;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const bool last = i + 1 == parts.size();
+    const KeySpec* spec = specs[i];
+    const bool want_list = spec != nullptr && spec->kind == Kind::list;
+    auto fresh = [&] {
+      return YAML::Node(want_list ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+    };
+    auto fits = [&](const YAML::Node& n) { return want_list ? n.IsSequence() : n.IsMap(); };
+    if (current.IsSequence()) {
+      const std::size_t index = std::stoul(parts[i]);
+      if (index > current.size())
+        throw InputError(where, fmt::format("'{}' has {} entries; entry {} would leave a gap "
+                                            "(set entry {} to add one)",
+                                            walked, current.size(), index, current.size()));
+      if (index == current.size()) current.push_back(last ? value : fresh());
+      if (last) {
+        current[index] = value;
+        return;
+      }
+      if (!fits(current[index])) current[index] = fresh();
+      current.reset(current[index]);
+    } else {
+      if (last) {
+        current[parts[i]] = value;
+        return;
+      }
+      if (!fits(current[parts[i]])) current[parts[i]] = fresh();
+      // reset(), not assignment: assigning a Node would overwrite the node it refers to.
+      current.reset(current[parts[i]]);
     }
-    // reset(), not assignment: assigning a Node would overwrite the node it refers to.
-    current.reset(current[parts[i]]);
+    walked = Reader::join(walked, parts[i]);
   }
-  current[parts.back()] = value;
 }
 
-// Resolves the model path against the scenario's folder.
-std::filesystem::path resolve_model(const std::string& file, const std::string& model) {
-  std::filesystem::path path(model);
+// Resolves a path given in the scenario against the scenario's folder.
+std::filesystem::path resolve(const std::string& file, const std::string& relative) {
+  std::filesystem::path path(relative);
   if (path.is_relative()) path = std::filesystem::path(file).parent_path() / path;
   return path.lexically_normal();
 }
 
-std::string coordinate_list(const Model& model) {
-  std::string text;
-  for (const auto& name : model.coordinate_names()) {
-    if (!text.empty()) text += ", ";
-    text += name;
+// ---------------------------------------------------------------------------------------------
+// The sections of a scenario, in the order they are read.
+
+void read_integrator(Scenario& s, const Entries& top, const YAML::Node& root, const Reader& r) {
+  const YAML::Node node = find(top, "integrator");
+  const Entries e = r.section(node, "integrator", &child_spec(format_spec(), "integrator"));
+  const YAML::Node type = find(e, "type"), dt = find(e, "dt_s");
+  if (type.IsDefined()) {
+    try {
+      s.options.integrator = parse_integrator_kind(r.text(type, "integrator.type"));
+    } catch (const InputError& err) {
+      if (!err.where().file.empty()) throw;
+      r.fail(type, "integrator.type", err.message());
+    }
+  } else {
+    // Without a type: a fixed step given means rk4, else CVODE (which needs no step).
+    s.options.integrator = dt.IsDefined() ? IntegratorKind::rk4 : IntegratorKind::cvode;
   }
-  return text;
+  const std::string kind(to_string(s.options.integrator));
+  const bool fixed = s.options.integrator != IntegratorKind::cvode;
+  const bool type_from_set = type.IsDefined() && r.from_override("integrator.type");
+  // A key of the other integrator family: an error, unless --set changed the type and the key
+  // is the file's (then the file's key is left out, and the run says so).
+  auto misused = [&](const char* key, const std::string& why) {
+    const YAML::Node n = find(e, key);
+    if (!n.IsDefined()) return;
+    const std::string path = std::string("integrator.") + key;
+    if (type_from_set && !r.from_override(path)) {
+      const SourceLocation where = r.at(n, path);
+      s.notes.push_back(fmt::format("{} (line {}) left out: {} with integrator.type={} from --set",
+                                    path, where.line, why, kind));
+      return;
+    }
+    r.fail(n, path, fmt::format("'{}' {}; integrator.type is {}", path, why, kind));
+  };
+  if (fixed) {
+    for (const char* key : {"rtol", "atol", "max_step_s"})
+      misused(key, "is only for cvode (the fixed-step integrators take dt_s)");
+    if (!dt.IsDefined())
+      r.fail(type_from_set ? type : node.IsDefined() ? node : root,
+             type_from_set ? "integrator.type" : "integrator",
+             fmt::format("missing key 'dt_s' in 'integrator': {} takes a fixed time step{} (the "
+                         "paper's ground needs dt_s <= 2e-5 with rk4, 5e-5 with "
+                         "semi_implicit_euler)",
+                         kind, type_from_set ? "; add --set integrator.dt_s=..." : ""));
+    s.options.dt_s = r.positive(dt, "integrator.dt_s");
+  } else {
+    misused("dt_s", "is only for the fixed-step integrators (rk4, semi_implicit_euler); cvode "
+                    "chooses its own steps (limit them with max_step_s)");
+    if (const YAML::Node n = find(e, "rtol"); n.IsDefined())
+      s.options.cvode.rtol = r.positive(n, "integrator.rtol");
+    if (const YAML::Node n = find(e, "atol"); n.IsDefined())
+      s.options.cvode.atol = r.positive(n, "integrator.atol");
+    if (const YAML::Node n = find(e, "max_step_s"); !absent(n))
+      s.options.cvode.max_step_s = r.non_negative(n, "integrator.max_step_s");
+  }
+  if (const YAML::Node out = find(top, "output"); !absent(out)) {
+    const auto oe = r.entries(out, "output", &child_spec(format_spec(), "output"));
+    if (const YAML::Node rate = find(oe, "rate_hz"); rate.IsDefined())
+      s.options.output_rate_hz = r.positive(rate, "output.rate_hz");
+  }
+  try {
+    (void)plan_steps(s.options);
+  } catch (const InputError& err) {
+    if (fixed) r.fail(dt, "integrator.dt_s", err.message());
+    r.fail(find(top, "duration_s"), "duration_s", err.message());
+  }
+}
+
+void read_trajectory(Scenario& s, const Entries& top, const Reader& r) {
+  const YAML::Node node = find(top, "trajectory");
+  if (absent(node)) return;
+  const Entries e = r.entries(node, "trajectory", &child_spec(format_spec(), "trajectory"));
+  const YAML::Node file = find(e, "file");
+  if (!file.IsDefined()) r.fail(node, "trajectory", "missing key 'file' in 'trajectory'");
+  const std::string text = r.text(file, "trajectory.file");
+  s.trajectory_path = resolve(r.file(), text);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(s.trajectory_path, ec))
+    r.fail(file, "trajectory.file",
+           fmt::format("trajectory file '{}' not found (looked for {})", text,
+                       s.trajectory_path.string()));
+  std::optional<Interpolation> interpolation;
+  if (const YAML::Node n = find(e, "interpolation"); n.IsDefined()) {
+    try {
+      interpolation = parse_interpolation(r.text(n, "trajectory.interpolation"));
+    } catch (const InputError& err) {
+      if (!err.where().file.empty()) throw;
+      r.fail(n, "trajectory.interpolation", err.message());
+    }
+  }
+  s.setup.trajectory = load_trajectory(s.trajectory_path.string(), interpolation, s.model.get());
+}
+
+void read_servos(Scenario& s, const Entries& top, const Reader& r) {
+  const Model& model = *s.model;
+  const KeySpec& spec = child_spec(format_spec(), "servos");
+  const Entries e = r.section(find(top, "servos"), "servos", &spec);
+  bool enabled = true;
+  if (const YAML::Node n = find(e, "enabled"); n.IsDefined())
+    enabled = r.boolean(n, "servos.enabled");
+  const PidGains base = r.gains(find(e, "gains"), "servos.gains", paper_servo_gains);
+  const std::optional<double> limit =
+      r.positive_or_null(find(e, "torque_limit_Nm"), "servos.torque_limit_Nm");
+  const auto& actuated = model.actuated_joint_names();
+
+  std::map<std::string, JointServo> per_joint;
+  std::map<std::string, bool> joint_enabled;
+  for (const std::string& name : actuated) {
+    JointServo servo;
+    servo.joint = name;
+    servo.coordinate = model.joint_coordinate(name);
+    servo.gains = base;
+    servo.torque_limit_Nm = limit;
+    per_joint[name] = servo;
+    joint_enabled[name] = true;
+  }
+  const YAML::Node joints = find(e, "joints");
+  if (!absent(joints)) {
+    const KeySpec* element = child_spec(spec, "joints").element();
+    for (const auto& [key, value] : r.entries(joints, "servos.joints", nullptr)) {
+      const std::string name = key.Scalar();
+      const std::string path = "servos.joints." + name;
+      if (std::find(actuated.begin(), actuated.end(), name) == actuated.end()) {
+        const bool joint = model.joint_index(name) >= 0;
+        r.fail(key, path,
+               fmt::format("{} '{}' in 'servos.joints'{}; actuated joints of model '{}': {}",
+                           joint ? "joint" : "unknown joint", name,
+                           joint ? " is not actuated" : "", model.name(), join_names(actuated)));
+      }
+      JointServo& servo = per_joint[name];
+      const Entries je = r.section(value, path, element);
+      if (const YAML::Node n = find(je, "enabled"); n.IsDefined())
+        joint_enabled[name] = r.boolean(n, path + ".enabled");
+      servo.gains = r.gains(find(je, "gains"), path + ".gains", base);
+      if (const YAML::Node n = find(je, "torque_limit_Nm"); n.IsDefined())
+        servo.torque_limit_Nm = r.positive_or_null(n, path + ".torque_limit_Nm");
+      if (const YAML::Node n = find(je, "hold_rad"); n.IsDefined())
+        servo.hold_angle_rad = r.number(n, path + ".hold_rad");
+    }
+  }
+  if (!enabled) {
+    if (s.setup.trajectory)
+      s.notes.push_back("the trajectory is not used: servos.enabled is false");
+    return;
+  }
+  for (const std::string& name : actuated) {
+    if (!joint_enabled[name]) continue;
+    JointServo servo = per_joint[name];
+    if (s.setup.trajectory) servo.trajectory_column = s.setup.trajectory->column(name);
+    s.setup.servos.push_back(servo);
+  }
+  if (s.setup.trajectory) {
+    for (const std::string& joint : s.setup.trajectory->joints())
+      if (!joint_enabled[joint])
+        s.notes.push_back("trajectory column '" + joint + "' is not used: its servo is disabled");
+  }
+}
+
+void read_ground(Scenario& s, const Entries& top, const Reader& r) {
+  const Model& model = *s.model;
+  const KeySpec& spec = child_spec(format_spec(), "ground");
+  const YAML::Node node = find(top, "ground");
+  const Entries e = r.section(node, "ground", &spec);
+  const bool has_points = !model.spec().points.empty();
+  s.setup.ground = has_points;
+  if (const YAML::Node n = find(e, "enabled"); n.IsDefined()) {
+    s.setup.ground = r.boolean(n, "ground.enabled");
+    if (s.setup.ground && !has_points)
+      r.fail(n, "ground.enabled",
+             fmt::format("'ground.enabled' is true but model '{}' has no points (every point of "
+                         "a model is a contact point)",
+                         model.name()));
+  }
+  ContactSettings& c = s.setup.contact;
+  if (const YAML::Node n = find(e, "mode"); n.IsDefined()) {
+    try {
+      c.mode = parse_ground_mode(r.text(n, "ground.mode"));
+    } catch (const InputError& err) {
+      if (!err.where().file.empty()) throw;
+      r.fail(n, "ground.mode", err.message());
+    }
+  }
+  c.ground = r.gains(find(e, "gains"), "ground.gains", paper_ground_gains);
+  const Entries fe =
+      r.section(find(e, "friction"), "ground.friction", &child_spec(spec, "friction"));
+  c.friction = r.gains(find(fe, "gains"), "ground.friction.gains", paper_friction_gains);
+  if (const YAML::Node n = find(fe, "coulomb_mu"); !absent(n))
+    c.coulomb_mu = r.non_negative(n, "ground.friction.coulomb_mu");
+}
+
+void read_events(Scenario& s, const Entries& top, const Reader& r) {
+  const Model& model = *s.model;
+  const YAML::Node node = find(top, "events");
+  const auto items = r.list(node, "events");
+  if (items.empty()) return;
+  const KeySpec* element = child_spec(format_spec(), "events").element();
+  const ContactLayout layout = make_contact_layout(model);
+  std::vector<std::string> feet;
+  for (const auto& f : layout.feet) feet.push_back(f.name);
+  const double duration = s.options.duration_s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = fmt::format("events.{}", i);
+    const Entries e = r.entries(items[i], path, element);
+    auto require = [&](const char* key) {
+      const YAML::Node n = find(e, key);
+      if (!n.IsDefined())
+        r.fail(items[i], path,
+               fmt::format("missing key '{}' in '{}' (an event is {{time_s, foot, contact}})",
+                           key, path));
+      return n;
+    };
+    ContactSignalEvent event;
+    const YAML::Node time = require("time_s");
+    event.time_s = r.number(time, path + ".time_s");
+    if (event.time_s < 0.0 || event.time_s > duration)
+      r.fail(time, path + ".time_s",
+             fmt::format("'{}.time_s' = {} is outside the run [0, {}] s", path, event.time_s,
+                         duration));
+    const YAML::Node foot = require("foot");
+    const std::string foot_name = r.text(foot, path + ".foot");
+    if (!s.setup.ground)
+      r.fail(foot, path + ".foot",
+             "events switch a foot's contact signal, which needs the ground; the ground is off "
+             "(ground.enabled is false, or the model has no points)");
+    event.foot = layout.foot_index(foot_name);
+    if (event.foot < 0)
+      r.fail(foot, path + ".foot",
+             fmt::format("{} '{}' in '{}.foot'{}; the feet (bodies with contact points) of "
+                         "model '{}' are: {}",
+                         model.body_index(foot_name) >= 0 ? "body" : "unknown foot", foot_name,
+                         path,
+                         model.body_index(foot_name) >= 0 ? " has no contact points" : "",
+                         model.name(), join_names(feet)));
+    const YAML::Node contact = require("contact");
+    const std::string state = contact.IsScalar() ? contact.Scalar() : "";
+    if (state == "on" || state == "true")
+      event.on = true;
+    else if (state == "off" || state == "false")
+      event.on = false;
+    else
+      r.fail(contact, path + ".contact",
+             fmt::format("'{}.contact' must be on or off, got {}", path, describe(contact)));
+    s.setup.signals.push_back(event);
+  }
+  std::stable_sort(s.setup.signals.begin(), s.setup.signals.end(),
+                   [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+}
+
+void read_pushes(Scenario& s, const Entries& top, const Reader& r) {
+  const Model& model = *s.model;
+  const auto items = r.list(find(top, "pushes"), "pushes");
+  const KeySpec* element = child_spec(format_spec(), "pushes").element();
+  std::vector<std::string> bodies;
+  for (const auto& b : model.spec().bodies) bodies.push_back(b.name);
+  const double duration = s.options.duration_s;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = fmt::format("pushes.{}", i);
+    const Entries e = r.entries(items[i], path, element);
+    auto require = [&](const char* key) {
+      const YAML::Node n = find(e, key);
+      if (!n.IsDefined())
+        r.fail(items[i], path,
+               fmt::format("missing key '{}' in '{}' (a push is {{body, point_m, force_N, "
+                           "start_s, end_s}})",
+                           key, path));
+      return n;
+    };
+    const YAML::Node body_node = require("body");
+    const std::string body = r.text(body_node, path + ".body");
+    const int b = model.body_index(body);
+    if (b < 0)
+      r.fail(body_node, path + ".body",
+             fmt::format("unknown body '{}' in '{}.body'; bodies of model '{}': {}", body, path,
+                         model.name(), join_names(bodies)));
+    Vec2 point = Vec2::Zero();
+    if (const YAML::Node n = find(e, "point_m"); n.IsDefined()) point = r.vec2(n, path + ".point_m");
+    const Model::LinkPoint at = model.body_point(b, point);
+    if (at.link < 0)
+      r.fail(body_node, path + ".body",
+             fmt::format("body '{}' is fixed to the world: a push on it does nothing", body));
+    ExternalForce push;
+    push.link = at.link;
+    push.position_m = at.position_m;
+    push.force_N = r.vec2(require("force_N"), path + ".force_N");
+    const YAML::Node start = find(e, "start_s");
+    if (start.IsDefined()) push.start_s = r.number(start, path + ".start_s");
+    if (push.start_s < 0.0 || push.start_s >= duration)
+      r.fail(start, path + ".start_s",
+             fmt::format("'{}.start_s' = {} is outside the run [0, {}) s", path, push.start_s,
+                         duration));
+    if (const YAML::Node n = find(e, "end_s"); !absent(n)) {
+      push.end_s = r.number(n, path + ".end_s");
+      if (!(push.end_s > push.start_s))
+        r.fail(n, path + ".end_s",
+               fmt::format("'{}.end_s' = {} must be after start_s = {}", path, push.end_s,
+                           push.start_s));
+    }
+    s.setup.pushes.push_back(push);
+  }
+}
+
+void read_fall(Scenario& s, const Entries& top, const Reader& r) {
+  const Entries e = r.section(find(top, "fall"), "fall", &child_spec(format_spec(), "fall"));
+  if (const YAML::Node n = find(e, "min_hip_height_m"); n.IsDefined())
+    s.fall.min_hip_height_m =
+        absent(n) ? std::nullopt : std::optional<double>(r.number(n, "fall.min_hip_height_m"));
+  if (const YAML::Node n = find(e, "max_pitch_rad"); n.IsDefined())
+    s.fall.max_pitch_rad = r.positive_or_null(n, "fall.max_pitch_rad");
+  for (const Joint& j : s.model->spec().joints) {
+    if (j.type != JointType::planar || j.coordinates.size() != 3) continue;
+    s.fall.base_z = s.model->coordinate_index(j.coordinates[1]);
+    s.fall.base_pitch = s.model->coordinate_index(j.coordinates[2]);
+    break;
+  }
 }
 
 Scenario read_tree(const YAML::Node& root, const Reader& r) {
@@ -254,19 +717,10 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
   if (!root.IsDefined() || root.IsNull())
     throw InputError(SourceLocation{r.file(), 0, 0},
                      "the scenario is empty; expected at least model and duration_s");
-  const auto top = r.entries(root, "", &kFormat);
-  auto find = [](const auto& list, std::string_view key) -> YAML::Node {
-    for (const auto& [k, v] : list)
-      if (k.Scalar() == key) return v;
-    return YAML::Node(YAML::NodeType::Undefined);
-  };
-  auto require = [&](const auto& list, std::string_view key, const YAML::Node& map,
-                     const std::string& map_path) {
-    YAML::Node v = find(list, key);
-    if (!v.IsDefined())
-      r.fail(map, map_path,
-             fmt::format("missing key '{}'{}", key,
-                         map_path.empty() ? std::string(" in the scenario") : " in '" + map_path + "'"));
+  const Entries top = r.entries(root, "", &format_spec());
+  auto require = [&](std::string_view key) {
+    YAML::Node v = find(top, key);
+    if (!v.IsDefined()) r.fail(root, "", fmt::format("missing key '{}' in the scenario", key));
     return v;
   };
 
@@ -290,9 +744,9 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
     s.description = r.text(n, "description");
 
   // model
-  const YAML::Node model_node = require(top, "model", root, "");
+  const YAML::Node model_node = require("model");
   const std::string model_text = r.text(model_node, "model");
-  s.model_path = resolve_model(r.file(), model_text);
+  s.model_path = resolve(r.file(), model_text);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(s.model_path, ec))
     r.fail(model_node, "model",
@@ -305,53 +759,38 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
     model = Model::compile(std::move(spec));
   }
   s.model = std::make_shared<const Model>(std::move(model));
+  s.setup.model = s.model;
 
-  // duration, integrator, output
-  s.options.duration_s = r.positive(require(top, "duration_s", root, ""), "duration_s");
-  const YAML::Node integrator = require(top, "integrator", root, "");
-  const KeySpec* integrator_spec = &child_spec(kFormat, "integrator");
-  const auto integrator_entries = r.entries(integrator, "integrator", integrator_spec);
-  if (const YAML::Node t = find(integrator_entries, "type"); t.IsDefined()) {
-    const std::string type = r.text(t, "integrator.type");
-    try {
-      s.options.integrator = parse_integrator_kind(type);
-    } catch (const InputError& e) {
-      r.fail(t, "integrator.type", e.message());
-    }
-  }
-  const YAML::Node dt = require(integrator_entries, "dt_s", integrator, "integrator");
-  s.options.dt_s = r.positive(dt, "integrator.dt_s");
-  if (const YAML::Node out = find(top, "output"); out.IsDefined()) {
-    const auto output_entries = r.entries(out, "output", &child_spec(kFormat, "output"));
-    if (const YAML::Node rate = find(output_entries, "rate_hz"); rate.IsDefined())
-      s.options.output_rate_hz = r.positive(rate, "output.rate_hz");
-  }
-  try {
-    (void)plan_steps(s.options);
-  } catch (const InputError& e) {
-    r.fail(dt, "integrator.dt_s", e.message());
-  }
+  s.options.duration_s = r.positive(require("duration_s"), "duration_s");
+  read_integrator(s, top, root, r);
+  read_trajectory(s, top, r);
+  read_servos(s, top, r);
+  read_ground(s, top, r);
+  read_events(s, top, r);
+  read_pushes(s, top, r);
+  read_fall(s, top, r);
 
   // initial state
-  s.initial = SimState(s.model->nq(), 0);
-  if (const YAML::Node init = find(top, "initial"); init.IsDefined() && !init.IsNull()) {
-    const auto init_entries = r.entries(init, "initial", &child_spec(kFormat, "initial"));
-    for (const auto& [key, values] : init_entries) {
-      const std::string path = "initial." + key.Scalar();
-      VecX& target = key.Scalar() == "q" ? s.initial.q : s.initial.qd;
-      if (values.IsNull()) continue;
-      for (const auto& [name_node, value_node] : r.entries(values, path, nullptr)) {
-        const std::string name = name_node.Scalar();
-        const std::string value_path = path + "." + name;
-        const int index = s.model->coordinate_index(name);
-        if (index < 0)
-          r.fail(name_node, value_path,
-                 fmt::format("unknown coordinate '{}' in '{}'; model '{}' has: {}", name, path,
-                             s.model->name(), coordinate_list(*s.model)));
-        target[index] = r.number(value_node, value_path);
-      }
+  VecX q = VecX::Zero(s.model->nq()), qd = VecX::Zero(s.model->nq());
+  const Entries init = r.section(find(top, "initial"), "initial",
+                                 &child_spec(format_spec(), "initial"));
+  for (const auto& [key, values] : init) {
+    const std::string path = "initial." + key.Scalar();
+    VecX& target = key.Scalar() == "q" ? q : qd;
+    if (values.IsNull()) continue;
+    for (const auto& [name_node, value_node] : r.entries(values, path, nullptr)) {
+      const std::string name = name_node.Scalar();
+      const std::string value_path = path + "." + name;
+      const int index = s.model->coordinate_index(name);
+      if (index < 0)
+        r.fail(name_node, value_path,
+               fmt::format("unknown coordinate '{}' in '{}'; model '{}' has: {}", name, path,
+                           s.model->name(), join_names(s.model->coordinate_names())));
+      target[index] = r.number(value_node, value_path);
     }
   }
+  RobotSystem system(s.setup);
+  s.initial = system.initial_state(0.0, q, qd);
   return s;
 }
 
@@ -369,17 +808,22 @@ Scenario parse(const std::string& text, const std::string& file_name,
     throw InputError(where, "not valid YAML: " + e.msg);
   }
   for (const Override& o : overrides) {
-    check_override_path(o);
+    const auto specs = check_override_path(o);
     if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
     if (!root.IsMap())
       throw InputError(SourceLocation{file_name, 1, 1}, "the scenario must be a map of keys");
-    apply_override(root, o);
+    apply_override(root, o, specs);
   }
   const Reader reader(file_name, overrides);
   return read_tree(root, reader);
 }
 
 }  // namespace
+
+bool Scenario::passive() const {
+  const bool contact = setup.ground && model && !model->spec().points.empty();
+  return setup.servos.empty() && !contact && setup.pushes.empty();
+}
 
 Override parse_override(const std::string& text) {
   const std::size_t eq = text.find('=');
@@ -399,8 +843,7 @@ Scenario load_scenario(const std::filesystem::path& path, const std::vector<Over
 
 Scenario load_scenario_from_string(const std::string& yaml_text, const std::string& file_name,
                                    const std::vector<Override>& overrides) {
-  Scenario s = parse(yaml_text, file_name, overrides);
-  return s;
+  return parse(yaml_text, file_name, overrides);
 }
 
 }  // namespace bipedsim

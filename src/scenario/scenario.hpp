@@ -1,31 +1,38 @@
 #pragma once
 // Scenario: one run described in a YAML file — which model, from which state, for how long,
-// with which integrator, logged how often. Parsing checks everything a run needs before it
-// starts; every problem is an InputError naming the file, the line and what was expected.
+// with which integrator, servos, ground, contact signals and pushes, logged how often. Parsing
+// checks everything a run needs before it starts; every problem is an InputError naming the
+// file, the line and what was expected. The whole format, key by key, is docs/scenario_format.md.
 //
-// The file (every key but `model` and `duration_s` optional; units in the key names):
-//
-//   name: triple_pendulum          # default: the file name without .yaml
+//   name: paper_stand              # default: the file name without .yaml
 //   description: free text
-//   model: ../models/triple_pendulum.yaml   # relative to the scenario file's folder
+//   model: ../models/paper_biped.yaml      # relative to the scenario file's folder
 //   gravity_mps2: 9.81             # overrides the model's gravity
-//   duration_s: 5                  # rounded to a whole number of steps (the summary says so)
-//   integrator: {type: rk4, dt_s: 1e-4}     # rk4 (default) or semi_implicit_euler
-//   output: {rate_hz: 200}         # log sampling rate (default 100), rounded to whole steps
-//   initial:
-//     q:  {hinge_1: 0.5}           # by coordinate name; coordinates not named start at 0
-//     qd: {hinge_2: -1.0}
+//   duration_s: 3
+//   integrator: {type: cvode, rtol: 1e-6, atol: 1e-8, max_step_s: 0.01}   # or {type: rk4, dt_s: 2e-5}
+//   output: {rate_hz: 500}
+//   initial: {q: {z_hip: 0.95}, qd: {}}     # by coordinate name; others start at 0
+//   trajectory: {file: walk.csv, interpolation: linear}
+//   servos: {enabled: true, gains: {kp: 241, kd: 110, ki: 55}, torque_limit_Nm: null,
+//            joints: {ankle_r: {gains: {kp: 300}, torque_limit_Nm: 120, hold_rad: 0.05}}}
+//   ground: {enabled: true, mode: paper, gains: {kp: 1.8e6, kd: 3e4, ki: 11e6},
+//            friction: {gains: {kp: 8e4, kd: 5e3, ki: 1e5}, coulomb_mu: null}}
+//   events: [{time_s: 1.0, foot: foot_l, contact: off}]
+//   pushes: [{body: torso, point_m: [0, 0.25], force_N: [50, 0], start_s: 1.0, end_s: 1.2}]
+//   fall: {min_hip_height_m: 0.5, max_pitch_rad: 1.0}
 //
 // Overrides (`bipedsim run --set key=value`) are applied to the YAML tree before it is read:
-// the key is a dotted path (integrator.dt_s, initial.q.hip_l), the value is YAML (5e-5, rk4,
-// [1, 2]). A path that is not a key of the format is an error naming it; a bad value is an error
-// naming the override.
+// the key is a dotted path (integrator.dt_s, initial.q.hip_l, servos.joints.ankle_r.gains.kp,
+// events.0.time_s), the value is YAML (5e-5, rk4, [1, 2], {type: cvode}). A path that is not a
+// key of the format is an error naming it; a bad value is an error naming the override.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/model.hpp"
+#include "scenario/robot_system.hpp"
 #include "sim/simulate.hpp"
 
 namespace bipedsim {
@@ -39,6 +46,16 @@ struct Override {
 /// Splits "key=value" at the first '='. Throws InputError if there is none or the key is empty.
 Override parse_override(const std::string& text);
 
+/// When a run counts as fallen (checked at every logged sample; the run goes on regardless).
+struct FallCriteria {
+  std::optional<double> min_hip_height_m = 0.5;  ///< floating base z below this: fallen
+  std::optional<double> max_pitch_rad = 1.0;     ///< |floating base pitch| above this: fallen
+  /// Coordinates of the floating base (the model's first planar joint); -1 when the model has
+  /// none, and then nothing counts as a fall.
+  int base_z = -1;
+  int base_pitch = -1;
+};
+
 /// A parsed, validated scenario.
 struct Scenario {
   std::string name;
@@ -46,14 +63,24 @@ struct Scenario {
   std::filesystem::path file;        ///< the scenario file ("" when parsed from a string)
   std::filesystem::path model_path;  ///< the model file, resolved against the scenario's folder
   std::shared_ptr<const Model> model;  ///< loaded, with the gravity override applied
+  std::filesystem::path trajectory_path;  ///< empty when there is no trajectory
   SimOptions options;
-  SimState initial;  ///< sized for the model, time 0
+  RobotSetup setup;   ///< servos, ground, signals, pushes, resolved against `model`
+  FallCriteria fall;
+  /// State at time 0: RobotSystem(setup).initial_state(0, q, qd), sized for the whole system.
+  SimState initial;
+  /// Things the reader ignored or adjusted that a person should know (printed by the CLI).
+  std::vector<std::string> notes;
+
+  /// No servos, no ground contact, no pushes: only then is total energy conserved.
+  bool passive() const;
 };
 
-/// Reads a scenario file and its model. Throws InputError.
+/// Reads a scenario file, its model and its trajectory. Throws InputError.
 Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<Override>& overrides = {});
-/// The same from text; `file_name` is used in messages and its folder resolves `model:`.
+/// The same from text; `file_name` is used in messages and its folder resolves `model:` and
+/// `trajectory.file`.
 Scenario load_scenario_from_string(const std::string& yaml_text, const std::string& file_name,
                                    const std::vector<Override>& overrides = {});
 

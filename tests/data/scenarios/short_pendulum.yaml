@@ -5,3 +5,4 @@ integrator: {type: rk4, dt_s: 1.0e-3}
 output: {rate_hz: 100}
 initial:
   q: {hinge_1: 0.4}
+ground: {enabled: false}   # its tip is a point; no ground keeps it passive (energy drift reported)
