@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "scenario/robot_system.hpp"
@@ -70,6 +71,8 @@ TEST(GroundDrop, PaperGainsNeitherBounceNorSinkWithCvode) {
   EXPECT_GT(run.min_z, -0.01);
   EXPECT_LT(run.min_z, 0.0);
   EXPECT_NEAR(run.final_z, 0.0, 1e-4);
+  std::printf("cvode drop: touchdown error %.2e s, max sink %.3e m, contact events %zu\n",
+              run.events[0].time_s - std::sqrt(2 * kDrop / kG), -run.min_z, run.events.size());
 }
 
 TEST(GroundDrop, FixedStepLocatesTouchdownWithinTheStep) {
@@ -118,6 +121,8 @@ TEST(Friction, PaperGainsHoldA400NewtonPushWithinOneCentimetre) {
     // Static deflection F / Kp = 5 mm at most; the integral then pulls it back toward 0.
     EXPECT_GT(run.max_slide, 1e-3) << to_string(kind);
     EXPECT_LT(std::abs(run.final_x), 2e-3) << to_string(kind);
+    std::printf("%s push: max slide %.3e m, final %.3e m\n", std::string(to_string(kind)).c_str(),
+                run.max_slide, run.final_x);
   }
 }
 
