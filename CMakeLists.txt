@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+find_package(NLopt REQUIRED)  # derivative-free optimizers of the PID auto-tuning (src/analysis/tuning)
 
 # The library: one folder a module (see ../shared/DESIGN.md); headers sit beside sources.
 file(GLOB BIPEDSIM_SOURCES CONFIGURE_DEPENDS
@@ -39,7 +40,8 @@ add_library(bipedsim_lib STATIC ${BIPEDSIM_SOURCES})
 set_target_properties(bipedsim_lib PROPERTIES OUTPUT_NAME bipedsim POSITION_INDEPENDENT_CODE ON)
 target_include_directories(bipedsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
-  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+  SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+  NLopt::nlopt)
 
 file(GLOB BIPEDSIM_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(bipedsim ${BIPEDSIM_CLI_SOURCES})

@@ -9,12 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "cli/tune_commands.hpp"
 #include "dynamics/dynamics.hpp"
 #include "model/input_error.hpp"
 #include "model/mjcf.hpp"
@@ -303,6 +305,9 @@ int main_impl(int argc, char** argv) {
   mjcf->add_option("-o,--output", export_args.output, "Output file (default: standard output)")
       ->type_name("FILE");
 
+  std::function<int()> tune_action;  // tune servo|ground|friction, stepinfo (src/cli/tune_commands)
+  register_tune_commands(app, [&](std::function<int()> action) { tune_action = std::move(action); });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -313,6 +318,7 @@ int main_impl(int argc, char** argv) {
   if (run->parsed()) return cmd_run(run_args);
   if (dyn->parsed()) return cmd_dynamics(dyn_args);
   if (mjcf->parsed()) return cmd_export_mjcf(export_args);
+  if (tune_action) return tune_action();
   return kExitInternal;
 }
 

@@ -1,0 +1,140 @@
+// The tune and stepinfo commands of the bipedsim executable (BIPEDSIM_EXECUTABLE), run as a user
+// runs them: exit codes, JSON on stdout, messages on stderr, the files --plot and --bode write.
+// They need src/cli/main.cpp to call register_tune_commands (src/cli/tune_commands.hpp).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRoot = BIPEDSIM_SOURCE_DIR;
+const std::string kResponses = (kRoot / "tests" / "data" / "responses").string();
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("bipedsim_tune_cli_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Outcome run(const std::string& name, const std::string& args) {
+  const fs::path dir = temp_dir("io_" + name);
+  const fs::path out = dir / "stdout", err = dir / "stderr";
+  const std::string command = std::string("'") + BIPEDSIM_EXECUTABLE + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(command.c_str());
+  Outcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = slurp(out);
+  o.err = slurp(err);
+  return o;
+}
+
+constexpr const char* kNotWired =
+    "bipedsim has no 'tune' command: src/cli/main.cpp must call register_tune_commands "
+    "(src/cli/tune_commands.hpp, issue 6)";
+
+TEST(TuneCli, ServoJsonHasTheMetricsAndTheMargins) {
+  const Outcome help = run("help", "tune --help");
+  ASSERT_EQ(help.exit_code, 0) << kNotWired << "\n" << help.err;
+  const Outcome o = run("servo", "tune servo --json --duration 10");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  for (const char* key : {"rise_time_s", "settling_time_s", "overshoot_pct", "peak", "peak_time_s",
+                          "steady_state_error", "pass", "gains", "frequency_response"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.at("gains").at("kp").get<double>(), 241.0);
+  EXPECT_TRUE(j.at("pass").get<bool>());
+  EXPECT_GT(j.at("frequency_response").at("margins").at("phase_margin_deg").get<double>(), 85.0);
+}
+
+TEST(TuneCli, GroundAndFrictionPassThePapersRequirements) {
+  const Outcome g = run("ground", "tune ground --json");
+  ASSERT_EQ(g.exit_code, 0) << kNotWired << "\n" << g.err;
+  const nlohmann::json gj = nlohmann::json::parse(g.out);
+  EXPECT_TRUE(gj.at("pass").get<bool>());
+  EXPECT_EQ(gj.at("bounces").get<int>(), 0);
+  EXPECT_LT(gj.at("max_sink_m").get<double>(), 0.01);
+  const Outcome f = run("friction", "tune friction --json --kp 8e4 --kd 5e3 --ki 1e5");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const nlohmann::json fj = nlohmann::json::parse(f.out);
+  EXPECT_TRUE(fj.at("pass").get<bool>());
+  EXPECT_LT(fj.at("max_slide_m").get<double>(), 0.01);
+  // A table without --json, with its verdict.
+  const Outcome t = run("ground_table", "tune ground --kp 1.8e4 --kd 300 --ki 0");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("max sink"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("result: FAIL"), std::string::npos) << t.out;
+}
+
+TEST(TuneCli, AutoFindsAndVerifiesOrSaysNoGainsFound) {
+  const Outcome a = run("auto", "tune servo --auto --max-overshoot 5 --max-settling 1.0 "
+                                "--max-evals 60 --duration 5 --json");
+  ASSERT_EQ(a.exit_code, 0) << kNotWired << "\n" << a.err;
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(j.at("auto").at("found").get<bool>());
+  EXPECT_TRUE(j.at("pass").get<bool>());
+  EXPECT_LE(j.at("overshoot_pct").get<double>(), 5.0);
+  EXPECT_LE(j.at("settling_time_s").get<double>(), 1.0);
+
+  const Outcome n = run("impossible", "tune servo --auto --max-settling 0.001 --max-evals 20 --duration 3");
+  EXPECT_EQ(n.exit_code, 3) << n.err;
+  EXPECT_NE(n.out.find("no gains found"), std::string::npos) << n.out;
+}
+
+TEST(TuneCli, PlotAndBodeWriteTheirFiles) {
+  const fs::path dir = temp_dir("plot");
+  const Outcome o = run("plot", "tune servo --duration 2 --plot '" + (dir / "step.png").string() +
+                                    "' --bode '" + (dir / "bode").string() + "'");
+  ASSERT_EQ(o.exit_code, 0) << kNotWired << "\n" << o.err;
+  for (const char* f : {"step.csv", "step.gp", "bode.csv", "bode.gp"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_EQ(slurp(dir / "bode.csv").substr(0, 24), "omega_rad_s,freq_hz,L_ma");
+}
+
+TEST(TuneCli, StepinfoOnAFileAndItsErrors) {
+  const Outcome o = run("stepinfo", "stepinfo '" + kResponses + "/second_order.csv' --json --final 1 --reference 1");
+  ASSERT_EQ(o.exit_code, 0) << kNotWired << "\n" << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j.at("column").get<std::string>(), "y");
+  EXPECT_NEAR(j.at("overshoot_pct").get<double>(), 37.23, 0.05);  // zeta = 0.3
+  EXPECT_NEAR(j.at("peak_time_s").get<double>(), 1.6467, 0.006);  // pi / (2 sqrt(0.91))
+
+  const Outcome missing = run("stepinfo_missing", "stepinfo '" + kResponses + "/second_order.csv' --column nope");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("second_order.csv:3: no column 'nope'"), std::string::npos) << missing.err;
+  const Outcome bad = run("stepinfo_bad", "stepinfo '" + kResponses + "/non_numeric.csv'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("non_numeric.csv:4:5: column 'y' is 'abc'"), std::string::npos) << bad.err;
+  const Outcome limits = run("stepinfo_limits", "stepinfo '" + kResponses + "/second_order.csv' --rise-limits 0.9,0.1");
+  EXPECT_EQ(limits.exit_code, 2);
+  const Outcome opt = run("tune_bad", "tune servo --kp abc");
+  EXPECT_EQ(opt.exit_code, 2);
+  const Outcome mass = run("tune_mass", "tune ground --mass -3");
+  EXPECT_EQ(mass.exit_code, 2);
+  EXPECT_NE(mass.err.find("--mass"), std::string::npos) << mass.err;
+}
+
+}  // namespace
