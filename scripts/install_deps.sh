@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev
-  libsundials-dev libnlopt-cxx-dev
+  libsundials-dev libnlopt-cxx-dev gnuplot-nox
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libqhull-dev
 )
 missing=()
