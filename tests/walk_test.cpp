@@ -105,6 +105,10 @@ TEST(PaperWalk, WalksTenStepsWithThePaperGains) {
   // The paper's joints: the right ankle carries the first step, the left hip swings.
   EXPECT_EQ(w.first_ankle, "ankle_r");
   EXPECT_EQ(w.first_hip, "hip_l");
+  // The whole walk's ankle peak (both ankles, B to the end, the same 5 ms average) includes the
+  // first step's stance ankle; the landings after it push it higher (measured: 366 N*m).
+  EXPECT_GE(w.ankle_peak_filtered_Nm, w.first_ankle_peak_filtered_Nm);
+  EXPECT_LT(w.ankle_peak_filtered_Nm, 1000.0);
   // Steps 0.22 m long: ten of them put the feet 2.2 m ahead (the first only half a step ahead of
   // the standing foot); each counted step lands ahead of the one before.
   ASSERT_GE(w.step_x_m.size(), 10u);
@@ -117,7 +121,8 @@ TEST(PaperWalk, WalksTenStepsWithThePaperGains) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"walk\"", "\"steps\"", "\"distance_m\"", "\"mean_speed_mps\"",
                           "\"fell\"", "\"first_step\"", "\"ankle_r_peak_torque_Nm\"",
-                          "\"hip_l_torque_min_Nm\"", "\"hip_l_torque_max_Nm\""})
+                          "\"hip_l_torque_min_Nm\"", "\"hip_l_torque_max_Nm\"",
+                          "\"ankle_peak_torque_Nm\""})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 }
 

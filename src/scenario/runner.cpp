@@ -31,6 +31,7 @@ Json walk_json(const WalkFigures& w, bool fell) {
   o["touchdowns"] = w.touchdowns;
   o["max_planted_slide_m"] = w.max_planted_slide_m;
   o["airborne_s"] = w.airborne_s;
+  o["ankle_peak_torque_Nm"] = w.ankle_peak_filtered_Nm;
   Json first;
   first["ankle_joint"] = w.first_ankle;
   first["hip_joint"] = w.first_hip;

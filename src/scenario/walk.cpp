@@ -123,7 +123,10 @@ WalkMonitor::WalkMonitor(const RobotSystem& system, const WalkSchedule& schedule
     figures_.joints.push_back(servos[i].joint);
     if (servos[i].coordinate == stance.ankle_q) ankle_servo_ = static_cast<int>(i);
     if (servos[i].coordinate == swing.hip_q) hip_servo_ = static_cast<int>(i);
+    for (const BipedLeg& leg : biped_.legs)
+      if (servos[i].coordinate == leg.ankle_q) leg_ankle_servos_.push_back(static_cast<int>(i));
   }
+  leg_ankle_windows_.resize(leg_ankle_servos_.size());
   figures_.first_ankle = stance.ankle;
   figures_.first_hip = swing.hip;
   figures_.tracking_rms_rad.assign(servos.size(), 0.0);
@@ -187,7 +190,13 @@ void WalkMonitor::on_sample(const SimState& state, const RobotOutputs& out) {
       figures_.tracking_max_rad[i] = std::max(figures_.tracking_max_rad[i], std::abs(e));
     }
   }
-  if (t < schedule_.first_motion_s || t > schedule_.first_step_end_s) return;
+  if (t < schedule_.first_motion_s) return;
+  for (std::size_t k = 0; k < leg_ankle_servos_.size(); ++k) {
+    const double filtered =
+        leg_ankle_windows_[k].push(t, out.torque_Nm[leg_ankle_servos_[k]], filter_s_);
+    figures_.ankle_peak_filtered_Nm = std::max(figures_.ankle_peak_filtered_Nm, std::abs(filtered));
+  }
+  if (t > schedule_.first_step_end_s) return;
   if (ankle_servo_ >= 0) {
     const double tau = out.torque_Nm[ankle_servo_];
     const double filtered = ankle_window_.push(t, tau, filter_s_);

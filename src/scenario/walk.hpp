@@ -11,6 +11,8 @@
 //   distance_m  floating-base x at the end minus at the first liftoff
 //   airborne_s  time with neither foot down after the first liftoff (a walk has none)
 //   mean speed  floating-base x advance from the first liftoff to the last step, over that time
+//   ankle peak  over the whole walk, from the first motion (B) to the end, the larger of the two
+//               ankles' peak |torque| averaged over 5 ms: the figure a lower-torque gait lowers
 //   first step  from the first motion of the trajectory (B) to the next liftoff of the other
 //               foot (the end of E); torques raw at the log samples and averaged over 5 ms (the
 //               paper's figures are read off plots where the touchdown spikes of a 1.8e6 N/m
@@ -70,6 +72,9 @@ struct WalkFigures {
   std::vector<double> tracking_rms_rad;      ///< per servo, from the first liftoff to the end
   std::vector<double> tracking_max_rad;
   std::vector<double> step_times_s, step_x_m;  ///< counted steps: touchdown time, anchor x
+  /// Max over both ankles, from the first motion (B) to the end, of |torque| averaged over
+  /// filter_s: the whole walk's ankle peak (the first step's is only B-E of one ankle).
+  double ankle_peak_filtered_Nm = 0.0;
   // The paper's figures, first step (B-E):
   std::string first_ankle, first_hip;        ///< stance ankle and swing hip joints
   double first_ankle_peak_Nm = 0.0, first_ankle_peak_filtered_Nm = 0.0;
@@ -103,6 +108,7 @@ class WalkMonitor {
   std::vector<double> sum_sq_;
   long long walk_samples_ = 0;
   int ankle_servo_ = -1, hip_servo_ = -1;
+  std::vector<int> leg_ankle_servos_;  ///< the servo of each leg's ankle (the walk's ankle peak)
   bool hip_seen_ = false;
   // Moving average of the two first-step torques over filter_s: (time, torque) ring per servo.
   struct Window {
@@ -112,6 +118,7 @@ class WalkMonitor {
     double push(double t, double value, double span_s);
   };
   Window ankle_window_, hip_window_;
+  std::vector<Window> leg_ankle_windows_;  ///< per leg_ankle_servos_, from B to the end
 };
 
 }  // namespace bipedsim
