@@ -12,6 +12,7 @@
 #include "analysis/gait.hpp"
 #include "contact/ground_contact.hpp"
 #include "dynamics/dynamics.hpp"
+#include "model/input_error.hpp"
 #include "model/model.hpp"
 #include "scenario/scenario.hpp"
 
@@ -185,6 +186,33 @@ TEST(Gait, WritesACsvThatReadsBack) {
   EXPECT_NE(text.find("# units: rad"), std::string::npos);
   EXPECT_NE(text.find("foot_l, off"), std::string::npos);
   EXPECT_NE(text.find("duration_s"), std::string::npos);
+}
+
+// The CSV's `# parameters:` block reads back into the parameters that wrote it (the gait.<name>
+// keys of sweep and optimize start from it); a trajectory without the block has no gait.
+TEST(Gait, ParameterBlockReadsBack) {
+  const auto model = paper_model();
+  GaitParameters p;
+  p.step_length_m = 0.1875;
+  p.steps = 3;
+  p.signal_lead_s = 0.0125;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "bipedsim_gait_params";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path path = dir / "walk.csv";
+  write_trajectory_csv(make_gait(*model, p), path.string());
+  const std::optional<GaitParameters> back = read_gait_parameters(path);
+  ASSERT_TRUE(back.has_value());
+  for (const GaitParameterField& field : gait_parameter_fields())
+    EXPECT_EQ(gait_parameter(*back, field), gait_parameter(p, field)) << field.name;
+  EXPECT_EQ(gait_parameter_fields().size(), 22u);  // every field of GaitParameters but the foot
+
+  std::ofstream(dir / "plain.csv") << "time,hip_l\n0,0\n1,0.1\n";
+  EXPECT_FALSE(read_gait_parameters(dir / "plain.csv").has_value());
+  std::ofstream(dir / "cut.csv") << "# parameters: step_length_m 0.2\ntime,hip_l\n0,0\n";
+  EXPECT_THROW(read_gait_parameters(dir / "cut.csv"), InputError);  // names the missing ones
+  std::ofstream(dir / "odd.csv") << "# parameters: step_lenght_m 0.2\ntime,hip_l\n0,0\n";
+  EXPECT_THROW(read_gait_parameters(dir / "odd.csv"), InputError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Gait, BadParametersAreInputErrors) {

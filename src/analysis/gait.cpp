@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -529,23 +530,128 @@ Gait make_gait(const Model& model, const GaitParameters& p) {
 
 // -----------------------------------------------------------------------------------------------
 
+namespace {
+using P = GaitParameters;
+// The order and the line breaks of the CSV's parameter block (paper_walk.csv has these bytes).
+constexpr std::array kGaitParameterFields{
+    GaitParameterField{"step_length_m", &P::step_length_m},
+    GaitParameterField{"step_time_s", &P::step_time_s},
+    GaitParameterField{"clearance_m", &P::clearance_m},
+    GaitParameterField{"steps", nullptr, &P::steps},
+    GaitParameterField{"stand_time_s", &P::stand_time_s},
+    GaitParameterField{"drop_height_m", &P::drop_height_m, nullptr, true},
+    GaitParameterField{"shift_time_s", &P::shift_time_s},
+    GaitParameterField{"first_hip_start_m", &P::first_hip_start_m},
+    GaitParameterField{"double_support_s", &P::double_support_s},
+    GaitParameterField{"hip_lowering_m", &P::hip_lowering_m, nullptr, true},
+    GaitParameterField{"torso_lean_rad", &P::torso_lean_rad},
+    GaitParameterField{"stance_compression_m", &P::stance_compression_m},
+    GaitParameterField{"landing_height_m", &P::landing_height_m},
+    GaitParameterField{"hip_start_m", &P::hip_start_m, nullptr, true},
+    GaitParameterField{"hip_end_m", &P::hip_end_m},
+    GaitParameterField{"hip_speed_ratio", &P::hip_speed_ratio},
+    GaitParameterField{"signal_lead_s", &P::signal_lead_s},
+    GaitParameterField{"signal_off_delay_s", &P::signal_off_delay_s},
+    GaitParameterField{"stop_time_s", &P::stop_time_s, nullptr, true},
+    GaitParameterField{"settle_time_s", &P::settle_time_s},
+    GaitParameterField{"keyframe_interval_s", &P::keyframe_interval_s},
+    GaitParameterField{"min_knee_rad", &P::min_knee_rad},
+};
+}  // namespace
+
+std::span<const GaitParameterField> gait_parameter_fields() { return kGaitParameterFields; }
+
+const GaitParameterField* find_gait_parameter(std::string_view name) {
+  for (const GaitParameterField& field : kGaitParameterFields)
+    if (name == field.name) return &field;
+  return nullptr;
+}
+
+std::string gait_parameter_names() {
+  std::string names;
+  for (const GaitParameterField& field : kGaitParameterFields)
+    names += (names.empty() ? "" : ", ") + std::string(field.name);
+  return names;
+}
+
+double gait_parameter(const GaitParameters& p, const GaitParameterField& field) {
+  return field.whole ? static_cast<double>(p.*field.whole) : p.*field.real;
+}
+
+void set_gait_parameter(GaitParameters& p, const GaitParameterField& field, double value) {
+  if (!field.whole) {
+    p.*field.real = value;
+    return;
+  }
+  // make_gait checks the range; out of int's range is already too many (or too few) steps.
+  const double rounded = std::round(value);
+  p.*field.whole = std::isfinite(rounded) && std::abs(rounded) < 1e9 ? static_cast<int>(rounded)
+                                                                     : -1;
+}
+
+std::optional<GaitParameters> read_gait_parameters(const std::filesystem::path& trajectory_csv) {
+  std::ifstream in(trajectory_csv);
+  if (!in)
+    throw InputError(fmt::format("cannot read the trajectory file '{}'", trajectory_csv.string()));
+  const std::string where = trajectory_csv.string();
+  // The block: "# parameters: name value ..." and the comment lines after it that go on with
+  // "#   name value ...", up to the first line that does not.
+  std::string line, words;
+  bool in_block = false;
+  while (std::getline(in, line)) {
+    const std::string head = "# parameters:";
+    if (!in_block && line.rfind(head, 0) == 0) {
+      in_block = true;
+      words = line.substr(head.size());
+    } else if (in_block && line.rfind("#   ", 0) == 0 && line.size() > 4 && line[4] != ' ') {
+      words.append(" ").append(line, 1);  // (not " " + ...: GCC 12 warns -Wrestrict)
+    } else if (in_block || line.empty() || line[0] != '#') {
+      break;  // the block ended, or the comments did without one
+    }
+  }
+  if (!in_block) return std::nullopt;
+  GaitParameters p;
+  std::vector<bool> seen(kGaitParameterFields.size(), false);
+  std::istringstream tokens(words);
+  std::string name, value;
+  while (tokens >> name) {
+    const GaitParameterField* field = find_gait_parameter(name);
+    if (!field)
+      throw InputError(fmt::format("{}: '# parameters:' names '{}', expected one of {}", where,
+                                   name, gait_parameter_names()));
+    if (!(tokens >> value))
+      throw InputError(fmt::format("{}: '# parameters:' gives no value for {}", where, name));
+    std::size_t used = 0;
+    double number = 0.0;
+    try {
+      number = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != value.size() || !std::isfinite(number))
+      throw InputError(fmt::format("{}: '# parameters:' gives {} = '{}', expected a number",
+                                   where, name, value));
+    set_gait_parameter(p, *field, number);
+    seen[static_cast<std::size_t>(field - kGaitParameterFields.data())] = true;
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    if (!seen[i])
+      throw InputError(fmt::format("{}: '# parameters:' has no {} (bipedsim gait writes them all)",
+                                   where, kGaitParameterFields[i].name));
+  return p;
+}
+
 std::string trajectory_csv(const Gait& gait) {
   const GaitParameters& p = gait.parameters;
   std::ostringstream os;
   os << "# The paper's walk (its figure 5, A-H), made by bipedsim's gait generator (make_gait,\n"
         "# src/analysis/gait.hpp). Piecewise-linear joint keyframes, tracked open loop by the\n"
         "# paper's PID servos; see docs/walking.md.\n";
-  os << fmt::format(
-      "# parameters: step_length_m {} step_time_s {} clearance_m {} steps {} stand_time_s {}\n"
-      "#   drop_height_m {} shift_time_s {} first_hip_start_m {} double_support_s {}\n"
-      "#   hip_lowering_m {} torso_lean_rad {} stance_compression_m {} landing_height_m {}\n"
-      "#   hip_start_m {} hip_end_m {} hip_speed_ratio {} signal_lead_s {} signal_off_delay_s {}\n"
-      "#   stop_time_s {} settle_time_s {} keyframe_interval_s {} min_knee_rad {}\n",
-      p.step_length_m, p.step_time_s, p.clearance_m, p.steps, p.stand_time_s, p.drop_height_m,
-      p.shift_time_s, p.first_hip_start_m, p.double_support_s, p.hip_lowering_m,
-      p.torso_lean_rad, p.stance_compression_m, p.landing_height_m, p.hip_start_m, p.hip_end_m,
-      p.hip_speed_ratio, p.signal_lead_s, p.signal_off_delay_s, p.stop_time_s, p.settle_time_s,
-      p.keyframe_interval_s, p.min_knee_rad);
+  os << "# parameters:";
+  for (const GaitParameterField& field : gait_parameter_fields())
+    os << (field.starts_line ? "\n#  " : "") << " " << field.name << " "
+       << (field.whole ? fmt::format("{}", p.*field.whole) : fmt::format("{}", p.*field.real));
+  os << "\n";
   os << "# The scenario that runs it:\n";
   os << fmt::format("#   initial q: z_hip = {} m (drop {} m), everything else 0\n",
                     gait.initial_q[gait.base_z], p.drop_height_m);

@@ -13,7 +13,10 @@
 // write_gait_files() writes it as a trajectory CSV and the scenario that runs it; bipedsim run
 // measures the walk (scenario/walk.hpp).
 #include <filesystem>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -63,6 +66,31 @@ struct GaitParameters {
                                ///< is lowered where it would be (a reach cap)
   int first_swing_foot = 0;    ///< foot index of make_contact_layout (0: foot_l, the paper's)
 };
+
+/// A number of GaitParameters by its name (the field's, as the trajectory CSV's `# parameters:`
+/// block writes it). Why: `bipedsim sweep` and `optimize` vary gait.<name>, and a gait-made
+/// trajectory reads back into its parameters. first_swing_foot is not here: the scenario's
+/// first contact-signal switch names it (walk_schedule).
+struct GaitParameterField {
+  const char* name;
+  double GaitParameters::*real = nullptr;  ///< a real number, or
+  int GaitParameters::*whole = nullptr;    ///< a whole number (set by rounding to the nearest)
+  bool starts_line = false;                ///< a new line of the CSV's parameter block
+};
+
+/// Every field of the CSV's parameter block, in its order.
+std::span<const GaitParameterField> gait_parameter_fields();
+/// The field named `name`, or nullptr.
+const GaitParameterField* find_gait_parameter(std::string_view name);
+/// The names, comma separated (for messages that say what was expected).
+std::string gait_parameter_names();
+double gait_parameter(const GaitParameters& p, const GaitParameterField& field);
+void set_gait_parameter(GaitParameters& p, const GaitParameterField& field, double value);
+
+/// The parameters in a trajectory CSV's `# parameters:` block (write_trajectory_csv), or none
+/// when the file has no such block (it was not made by the gait generator). first_swing_foot
+/// keeps its default. Throws InputError when the block is there but incomplete or unreadable.
+std::optional<GaitParameters> read_gait_parameters(const std::filesystem::path& trajectory_csv);
 
 /// One planned step.
 struct GaitStep {
