@@ -5,8 +5,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -84,6 +86,7 @@ std::vector<double> figures_of(const SweepColumns& columns, const RunResult& run
     put(&WalkFigures::mean_speed_mps);
     put(&WalkFigures::airborne_s);
     put(&WalkFigures::max_planted_slide_m);
+    put(&WalkFigures::ankle_peak_filtered_Nm);
     put(&WalkFigures::first_ankle_peak_filtered_Nm);
     put(&WalkFigures::first_hip_min_filtered_Nm);
     put(&WalkFigures::first_hip_max_filtered_Nm);
@@ -95,12 +98,61 @@ std::vector<double> figures_of(const SweepColumns& columns, const RunResult& run
   return f;
 }
 
+bool same_signals(const std::vector<ContactSignalEvent>& a,
+                  const std::vector<ContactSignalEvent>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+    return x.time_s == y.time_s && x.foot == y.foot && x.on == y.on;
+  });
+}
+
+// The gait a gait-made scenario was planned from; InputError when it was not made so.
+SweepGait sweep_gait_of(const Scenario& base, std::vector<std::string>& notes) {
+  const std::string why = "a gait.<parameter> is varied, so the scenario must be a walk made by "
+                          "`bipedsim gait`: ";
+  if (base.trajectory_path.empty())
+    throw InputError(SourceLocation{base.file.string(), 0, 0}, why + "it has no trajectory");
+  std::optional<GaitParameters> parameters = read_gait_parameters(base.trajectory_path);
+  if (!parameters)
+    throw InputError(SourceLocation{base.trajectory_path.string(), 0, 0},
+                     why + "its trajectory has no '# parameters:' block");
+  const std::optional<WalkSchedule> schedule = walk_schedule(base.setup);
+  if (!schedule)
+    throw InputError(SourceLocation{base.file.string(), 0, 0},
+                     why + "no contact signal goes off");
+  parameters->first_swing_foot = schedule->first_swing_foot;
+  SweepGait gait{base.model, base.model_path, *parameters, base.name};
+  // The variants make their files again from the parameters: say so when the scenario's own
+  // differ (an edited trajectory, or a scenario edited beyond what --set can say).
+  std::ifstream in(base.trajectory_path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const Gait planned = make_gait(*base.model, *parameters);
+  if (text.str() != trajectory_csv(planned))
+    notes.push_back(fmt::format(
+        "{} is not what bipedsim gait makes of its '# parameters:'; the variants that vary a "
+        "gait.<parameter> plan their trajectory from those parameters, without the edits",
+        base.trajectory_path.string()));
+  const Scenario remade = load_scenario_from_string(
+      gait_scenario_yaml(*base.model, planned, base.name,
+                         std::filesystem::absolute(base.model_path).string(),
+                         std::filesystem::absolute(base.trajectory_path).string()),
+      base.file.string());
+  if (remade.options.duration_s != base.options.duration_s ||
+      !same_signals(remade.setup.signals, base.setup.signals) || remade.initial.q != base.initial.q)
+    notes.push_back(fmt::format(
+        "{} differs from the scenario bipedsim gait writes for its trajectory (duration, "
+        "contact-signal events or initial pose); the variants that vary a gait.<parameter> run "
+        "the generator's scenario with the --set overrides, not this file",
+        base.file.string()));
+  return gait;
+}
+
 }  // namespace
 
 VaryRange parse_vary(const std::string& text, bool random) {
   const SourceLocation where{"--vary " + text, 0, 0};
   const std::size_t eq = text.find('=');
-  const char* expected = random ? "expected key=start:stop (with --random: no count)"
+  const char* expected = random ? "expected key=start:stop (a range: no count)"
                                 : "expected key=start:stop:count";
   if (eq == std::string::npos || eq == 0) throw InputError(where, expected);
   VaryRange range;
@@ -118,12 +170,24 @@ VaryRange parse_vary(const std::string& text, bool random) {
     if (range.count == 1 && range.start != range.stop)
       throw InputError(where, "a count of 1 takes one value: give start = stop, or count >= 2");
   }
+  if (range.key.starts_with(kGaitKeyPrefix)) {
+    if (!gait_field_of(range.key))
+      throw InputError(where, fmt::format("'{}' is no gait parameter, expected gait.<one of {}>",
+                                          range.key.substr(kGaitKeyPrefix.size()),
+                                          gait_parameter_names()));
+    return range;
+  }
   try {
     check_override_key(Override{range.key, parts[0]});
   } catch (const InputError& e) {
     throw InputError(where, e.message());
   }
   return range;
+}
+
+const GaitParameterField* gait_field_of(const std::string& key) {
+  if (!key.starts_with(kGaitKeyPrefix)) return nullptr;
+  return find_gait_parameter(std::string_view(key).substr(kGaitKeyPrefix.size()));
 }
 
 SweepVariants grid_variants(const std::vector<VaryRange>& ranges) {
@@ -190,7 +254,8 @@ std::vector<std::string> SweepColumns::names() const {
   if (walk)
     for (const char* name :
          {"walk_steps", "walk_touchdowns", "walk_distance_m", "walk_mean_speed_mps",
-          "walk_airborne_s", "walk_max_planted_slide_m", "first_step_ankle_peak_torque_Nm",
+          "walk_airborne_s", "walk_max_planted_slide_m", "walk_ankle_peak_torque_Nm",
+          "first_step_ankle_peak_torque_Nm",
           "first_step_hip_torque_min_Nm", "first_step_hip_torque_max_Nm",
           "first_step_ankle_peak_torque_raw_Nm", "first_step_hip_torque_min_raw_Nm",
           "first_step_hip_torque_max_raw_Nm"})
@@ -237,20 +302,39 @@ SweepSetup prepare_sweep(const std::filesystem::path& scenario_file, std::vector
       const Scenario base = load_scenario(scenario_file, variant_overrides(setup, v));
       setup.scenario_name = base.name;
       setup.columns = sweep_columns(base);
+      if (std::any_of(setup.variants.keys.begin(), setup.variants.keys.end(),
+                      [](const std::string& key) { return gait_field_of(key) != nullptr; }))
+        setup.gait = sweep_gait_of(base, setup.notes);
       return setup;
     } catch (const InputError& e) {
       if (v == 0) first_error = e.what();
+      if (setup.gait || e.message().find("gait.") != std::string::npos) throw;
     }
   }
   throw InputError("no variant of the sweep can be read; the first says: " + first_error);
 }
 
 std::vector<Override> variant_overrides(const SweepSetup& setup, std::size_t variant) {
+  return values_overrides(setup, setup.variants.values.at(variant));
+}
+
+std::vector<Override> values_overrides(const SweepSetup& setup, std::span<const double> values) {
   std::vector<Override> overrides = setup.sets;
-  const std::vector<double>& values = setup.variants.values.at(variant);
   for (std::size_t k = 0; k < values.size(); ++k)
-    overrides.push_back(Override{setup.variants.keys[k], csv_number(values[k])});
+    if (!gait_field_of(setup.variants.keys.at(k)))
+      overrides.push_back(Override{setup.variants.keys[k], csv_number(values[k])});
   return overrides;
+}
+
+std::optional<GaitParameters> gait_parameters_of(const SweepSetup& setup,
+                                                 std::span<const double> values) {
+  std::optional<GaitParameters> p;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (const GaitParameterField* field = gait_field_of(setup.variants.keys.at(k))) {
+      if (!p) p = setup.gait ? setup.gait->parameters : GaitParameters{};
+      set_gait_parameter(*p, *field, values[k]);
+    }
+  return p;
 }
 
 std::filesystem::path variant_run_dir(const SweepSetup& setup, std::size_t variant) {
@@ -260,16 +344,34 @@ std::filesystem::path variant_run_dir(const SweepSetup& setup, std::size_t varia
 }
 
 SweepRow run_variant(const SweepSetup& setup, std::size_t variant) {
+  return run_values(setup, variant, setup.variants.values.at(variant));
+}
+
+SweepRow run_values(const SweepSetup& setup, std::size_t index, std::span<const double> values) {
   SweepRow row;
-  row.variant = variant;
-  row.values = setup.variants.values.at(variant);
+  row.variant = index;
+  row.values.assign(values.begin(), values.end());
   row.figures.assign(setup.columns.names().size(), kNaN);
+  const bool keep = !setup.keep_runs_dir.empty();
+  std::filesystem::path remove_after;  // a gait variant's files that are not kept
   try {
-    const std::vector<Override> overrides = variant_overrides(setup, variant);
-    const Scenario scenario = load_scenario(setup.scenario_file, overrides);
-    const bool keep = !setup.keep_runs_dir.empty();
+    const std::vector<Override> overrides = values_overrides(setup, values);
+    std::filesystem::path scenario_file = setup.scenario_file;
+    if (std::optional<GaitParameters> p = gait_parameters_of(setup, values)) {
+      if (!setup.gait) throw std::logic_error("a gait.<parameter> varied without the gait");
+      const SweepGait& g = *setup.gait;
+      std::filesystem::path dir = keep ? variant_run_dir(setup, index) : std::filesystem::path{};
+      if (!keep) {
+        if (setup.gait_work_dir.empty()) throw std::logic_error("no folder for the gait's files");
+        dir = setup.gait_work_dir / fmt::format("{:04}", index);
+        remove_after = dir;
+      }
+      scenario_file = write_gait_files(*g.model, make_gait(*g.model, *p), g.model_file, dir, g.name)
+                          .scenario;
+    }
+    const Scenario scenario = load_scenario(scenario_file, overrides);
     const RunResult run =
-        run_scenario(scenario, keep ? variant_run_dir(setup, variant) : std::filesystem::path{},
+        run_scenario(scenario, keep ? variant_run_dir(setup, index) : std::filesystem::path{},
                      overrides, RunFiles{keep, keep});
     row.completed = run.sim.completed;
     row.diverged = run.sim.diverged;
@@ -281,23 +383,34 @@ SweepRow run_variant(const SweepSetup& setup, std::size_t variant) {
   } catch (const std::exception& e) {
     row.message = std::string("internal error: ") + e.what();
   }
+  if (!remove_after.empty()) {
+    std::error_code ignored;  // a leftover folder is untidy, not wrong
+    std::filesystem::remove_all(remove_after, ignored);
+  }
   return row;
 }
 
 std::vector<SweepRow> run_variants(const SweepSetup& setup, std::span<const std::size_t> variants,
                                    int jobs, const std::function<void(std::size_t)>& on_done) {
   std::vector<SweepRow> rows(variants.size());
+  for_each_in_parallel(
+      variants.size(), jobs, [&](std::size_t i) { rows[i] = run_variant(setup, variants[i]); },
+      on_done);
+  return rows;
+}
+
+void for_each_in_parallel(std::size_t count, int jobs, const std::function<void(std::size_t)>& body,
+                          const std::function<void(std::size_t)>& on_done) {
   const int threads = sweep_threads(jobs, 1);
   std::atomic<std::size_t> done{0};
-  const auto n = static_cast<std::ptrdiff_t>(variants.size());
+  const auto n = static_cast<std::ptrdiff_t>(count);
   // Dynamic scheduling: variants differ in cost (a fall, a divergence ends a run early).
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    rows[static_cast<std::size_t>(i)] = run_variant(setup, variants[static_cast<std::size_t>(i)]);
+    body(static_cast<std::size_t>(i));
     const std::size_t finished = ++done;
     if (on_done) on_done(finished);
   }
-  return rows;
 }
 
 int sweep_threads(int jobs, int ranks_on_this_machine) {
@@ -314,21 +427,25 @@ std::vector<std::string> sweep_csv_header(const SweepSetup& setup) {
   return header;
 }
 
+std::vector<std::string> sweep_row_cells(const SweepRow& row) {
+  std::vector<std::string> cells;
+  for (double v : row.values) cells.push_back(csv_number(v));
+  for (bool b : {row.completed, row.diverged, row.fell}) cells.emplace_back(b ? "true" : "false");
+  for (double f : row.figures) cells.push_back(csv_number(f));
+  cells.push_back(row.message);
+  return cells;
+}
+
 void write_sweep_csv(const std::filesystem::path& path, const SweepSetup& setup,
                      std::span<const SweepRow> rows) {
   CsvWriter csv(path);
   const std::vector<std::string> header = sweep_csv_header(setup);
   csv.header(header);
-  std::vector<std::string> cells;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const SweepRow& row = rows[i];
     if (row.variant != i) throw std::logic_error("sweep rows out of variant order");
-    cells.clear();
-    cells.push_back(fmt::format("{}", row.variant));
-    for (double v : row.values) cells.push_back(csv_number(v));
-    for (bool b : {row.completed, row.diverged, row.fell}) cells.emplace_back(b ? "true" : "false");
-    for (double f : row.figures) cells.push_back(csv_number(f));
-    cells.push_back(row.message);
+    std::vector<std::string> cells = sweep_row_cells(row);
+    cells.insert(cells.begin(), fmt::format("{}", row.variant));
     csv.text_row(cells);
   }
   csv.commit();

@@ -48,6 +48,7 @@ int cmd_sweep(const SweepArgs& args) {
                                               (setup.scenario_name + "_sweep")
                                         : std::filesystem::path(args.out);
   if (args.keep_runs) setup.keep_runs_dir = out / "runs";
+  setup.gait_work_dir = out / "gait_work";  // a gait variant's files while it runs
   const bool root = ranks.rank() == 0;
   if (root) {
     std::error_code ec;
@@ -57,6 +58,8 @@ int cmd_sweep(const SweepArgs& args) {
                        "cannot make the output folder: " + ec.message());
   }
 
+  if (root)
+    for (const std::string& note : setup.notes) fmt::print(stderr, "note: {}\n", note);
   const std::size_t total = setup.variants.size();
   const int threads = sweep_threads(args.jobs, ranks.ranks_on_this_machine());
   const std::vector<std::size_t> mine = ranks.share(total);
@@ -72,6 +75,8 @@ int cmd_sweep(const SweepArgs& args) {
   }
   const std::vector<SweepRow> all = ranks.gather(setup, std::move(rows), total);
   if (!root) return 0;
+  std::error_code ignored;
+  std::filesystem::remove(setup.gait_work_dir, ignored);  // empty by now (or never made)
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -120,6 +125,8 @@ void register_sweep_command(CLI::App& app, std::function<void(std::function<int(
       ->type_name("FILE");
   cmd->add_option("--vary", args->vary,
                   "A key to vary, as a dotted path (as for --set) and a range; repeatable.\n"
+                  "gait.<parameter> (gait.step_time_s, ...) re-plans a walk made by `bipedsim\n"
+                  "gait` with that parameter changed (docs/sweep.md).\n"
                   "Grid: KEY=START:STOP:COUNT, COUNT points from START to STOP inclusive; the\n"
                   "variants are every combination (the first --vary varies slowest).\n"
                   "With --random: KEY=START:STOP, drawn uniformly")

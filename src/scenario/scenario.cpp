@@ -803,8 +803,9 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
   return s;
 }
 
-Scenario parse(const std::string& text, const std::string& file_name,
-               const std::vector<Override>& overrides) {
+// The scenario's YAML tree with the overrides written into it.
+YAML::Node tree_with_overrides(const std::string& text, const std::string& file_name,
+                               const std::vector<Override>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -823,6 +824,12 @@ Scenario parse(const std::string& text, const std::string& file_name,
       throw InputError(SourceLocation{file_name, 1, 1}, "the scenario must be a map of keys");
     apply_override(root, o, specs);
   }
+  return root;
+}
+
+Scenario parse(const std::string& text, const std::string& file_name,
+               const std::vector<Override>& overrides) {
+  const YAML::Node root = tree_with_overrides(text, file_name, overrides);
   const Reader reader(file_name, overrides);
   return read_tree(root, reader);
 }
@@ -832,6 +839,14 @@ Scenario parse(const std::string& text, const std::string& file_name,
 bool Scenario::passive() const {
   const bool contact = setup.ground && model && !model->spec().points.empty();
   return setup.servos.empty() && !contact && setup.pushes.empty();
+}
+
+std::string scenario_text_with_overrides(const std::string& yaml_text,
+                                        const std::string& file_name,
+                                        const std::vector<Override>& overrides) {
+  YAML::Emitter out;
+  out << tree_with_overrides(yaml_text, file_name, overrides);
+  return std::string(out.c_str()) + "\n";
 }
 
 Override parse_override(const std::string& text) {

@@ -46,6 +46,14 @@ struct Override {
 /// Splits "key=value" at the first '='. Throws InputError if there is none or the key is empty.
 Override parse_override(const std::string& text);
 
+/// The scenario's text with the overrides written into its YAML tree (the file's comments do not
+/// survive): a file that reads as the text does with those overrides. Why: `bipedsim optimize`
+/// writes its best candidate as a scenario that runs without --set. Throws InputError for text
+/// that is no YAML map or an override that load_scenario refuses by its key.
+std::string scenario_text_with_overrides(const std::string& yaml_text,
+                                        const std::string& file_name,
+                                        const std::vector<Override>& overrides);
+
 /// Checks that an override's key is a path of the scenario format (names of joints and
 /// coordinates are checked against the model only when the scenario is read). Throws InputError
 /// naming the override. Why: a sweep refuses an unknown --vary key before it runs anything.
