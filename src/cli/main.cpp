@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "cli/gait_commands.hpp"
+#include "cli/optimize_commands.hpp"
 #include "cli/passive_commands.hpp"
 #include "cli/report_commands.hpp"
 #include "cli/sweep_commands.hpp"
@@ -350,6 +351,8 @@ int main_impl(int argc, char** argv) {
   register_passive_command(app, [&](std::function<int()> action) { passive_action = std::move(action); });
   std::function<int()> sweep_action;  // sweep (src/cli/sweep_commands)
   register_sweep_command(app, [&](std::function<int()> action) { sweep_action = std::move(action); });
+  std::function<int()> optimize_action;  // optimize (src/cli/optimize_commands)
+  register_optimize_command(app, [&](std::function<int()> action) { optimize_action = std::move(action); });
 
   try {
     app.parse(argc, argv);
@@ -366,6 +369,7 @@ int main_impl(int argc, char** argv) {
   if (gait_action) return gait_action();
   if (passive_action) return passive_action();
   if (sweep_action) return sweep_action();
+  if (optimize_action) return optimize_action();
   return kExitInternal;
 }
 
