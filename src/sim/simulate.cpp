@@ -73,6 +73,10 @@ std::string describe_non_finite(const System& system, const SimState& state) {
 // A guard counts as already past its crossing only beyond this (m or the guard's unit): a state
 // located at a crossing sits within round-off of zero and must not fire the opposite event.
 constexpr double kGuardTolerance = 1e-12;
+// A located crossing may leave the state this far past the tolerance (m or the guard's unit).
+constexpr double kLocateResidual = 1e-12;
+// The shortest substep the error control takes; one this short is taken whatever its error.
+constexpr double kMinSubstep_s = 1e-9;
 
 void copy_state(const SimState& from, SimState& to) {
   to.time_s = from.time_s;
@@ -142,7 +146,8 @@ class FixedStepper {
                const SimState& like)
       : system_(system), options_(options), keeper_(keeper),
         integrator_(options.integrator, system.nq(), system.nz()),
-        start_(like), trial_(like), g0_(keeper.guards()) {}
+        start_(like), trial_(like), curve_(like), g0_(keeper.guards()),
+        located_(keeper.guards(), 0) {}
 
   /// Advances `state` to exactly t_target, stopping at scheduled events and guard crossings on
   /// the way. Returns "" or what went wrong.
@@ -150,6 +155,7 @@ class FixedStepper {
   /// differently), so a run paused and resumed gives the same bits as one run.
   std::string advance(SimState& state, double t_target, double dt) {
     int events = 0;
+    proposal_ = dt;
     const double t_begin = state.time_s;
     while (true) {
       events += keeper_.apply_violated(state);
@@ -159,11 +165,10 @@ class FixedStepper {
       const double h = whole_step ? dt : t_stop - state.time_s;
       if (h > 1e-15 * std::max(1.0, std::abs(t_stop))) {
         copy_state(state, start_);
-        integrator_.step(system_, state, h);
-        state.time_s = t_stop;
+        const double taken = take_step(state, h, t_stop);
         int guard = -1, direction = 0;
         double tau = h;
-        if (keeper_.guards() > 0 && locate(state, h, guard, direction, tau)) {
+        if (keeper_.guards() > 0 && locate(state, taken, guard, direction, tau)) {
           // state now holds the step from start_ to tau, just past the crossing.
           keeper_.apply(guard, direction, state);
           if (++events > options_.max_events_per_step)
@@ -172,6 +177,7 @@ class FixedStepper {
                                options_.max_events_per_step, state.time_s);
           continue;
         }
+        if (taken < h) continue;  // a substep: go on toward t_stop
       } else {
         state.time_s = t_stop;
       }
@@ -185,6 +191,36 @@ class FixedStepper {
   }
 
  private:
+  // One step from start_ (== state) toward t_stop, h away: the whole of it, or with error control
+  // the longest substep whose error passes (tried from the proposal, shrunk on failure). Leaves
+  // `state` at the end of what was taken and returns its length.
+  double take_step(SimState& state, double h, double t_stop) {
+    const ErrorControl& control = options_.error_control;
+    if (!control.enabled() || options_.integrator != IntegratorKind::rosenbrock2) {
+      integrator_.step(system_, state, h);
+      state.time_s = t_stop;
+      return h;
+    }
+    double trial = std::min(h, proposal_);
+    while (true) {
+      const double error = integrator_.step_estimated(system_, state, trial, control);
+      // The classic controller for an embedded pair of orders 2(1): h ∝ error^(-1/2).
+      const double factor = std::clamp(0.9 / std::sqrt(std::max(error, 1e-12)), 0.2, 5.0);
+      if (error <= 1.0 || trial <= kMinSubstep_s) {
+        proposal_ = trial * factor;
+        if (trial >= h) {
+          state.time_s = t_stop;
+          return h;
+        }
+        state.time_s = start_.time_s + trial;
+        return trial;
+      }
+      trial = std::max(trial * factor, kMinSubstep_s);
+      if (trial > h) trial = h;
+      copy_state(start_, state);
+    }
+  }
+
   // After a step of length h from start_ to `state`: if a guard crossed, finds the earliest
   // crossing, leaves `state` integrated from start_ to just past it and returns true.
   bool locate(SimState& state, double h, int& guard, int& direction, double& tau) {
@@ -194,14 +230,17 @@ class FixedStepper {
     }
     double upper = h;  // the crossing we look for lies in (0, upper]
     bool found_any = false;
+    std::fill(located_.begin(), located_.end(), 0);
     for (int round = 0; round < keeper_.guards() + 1; ++round) {
-      // The violated guard with the earliest linear estimate of its crossing in (0, upper].
+      // The violated guard with the earliest linear estimate of its crossing in (0, upper]. A
+      // guard located already is violated at upper by construction: only another one, which
+      // crossed earlier, moves the event (simultaneous ones are applied right after it).
       const auto g1 = keeper_.values(state);
       int best = -1;
       double best_theta = 2.0;
       for (int i = 0; i < keeper_.guards(); ++i) {
         const int d = system_.guard_direction(i, start_);
-        if (d == 0 || d * g1[i] <= kGuardTolerance) continue;
+        if (d == 0 || located_[i] || d * g1[i] <= kGuardTolerance) continue;
         const double v0 = d * g0_[i], v1 = d * g1[i];
         const double theta = v0 < v1 ? std::clamp(-v0 / (v1 - v0), 0.0, 1.0) : 0.0;
         if (theta < best_theta) {
@@ -214,40 +253,84 @@ class FixedStepper {
       guard = best;
       direction = system_.guard_direction(best, start_);
       upper = refine(best, direction, upper, state);
+      located_[best] = 1;
       tau = upper;
       // `state` is at tau; another guard still violated there crossed earlier: look again.
     }
     return found_any;
   }
 
-  // Illinois regula falsi on v(t) = d g(t) over (0, b]: v(0) <= tol < v(b). Leaves `state` at
-  // the violated end of the final bracket and returns its time offset.
+  // Illinois regula falsi on u(t) = d g(t) - kGuardTolerance over (0, b]: u(0) <= 0 < u(b), the
+  // sign telling whether the state at t is past the crossing. Stops when the bracket is 1e-12 of
+  // the step, or when the state at b is past the crossing by no more than kLocateResidual: the
+  // guard's own round-off is near that, and asking for more only spins (a grazing foot made
+  // 50 iterations an event before this second test). The first trial is where the guard crosses
+  // on the Hermite curve of the step (interpolated_crossing), which leaves two or three
+  // re-integrations to do. Leaves `state` at b and returns b.
   double refine(int guard, int d, double b, SimState& state) {
-    double a = 0.0, va = d * g0_[guard];
-    auto value_at = [&](double t, SimState& s) {
+    double a = 0.0, ua = d * g0_[guard] - kGuardTolerance;
+    auto excess_at = [&](double t, SimState& s) {
       copy_state(start_, s);
       integrator_.step(system_, s, t);
       s.time_s = start_.time_s + t;
-      return d * keeper_.values(s)[guard];
+      return d * keeper_.values(s)[guard] - kGuardTolerance;
     };
-    double vb = value_at(b, state);
+    double ub = excess_at(b, state);
+    double ub_true = ub;  // Illinois halves ub; the stop test needs the real excess
     int side = 0;
-    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9); ++iter) {
-      double t = (a * vb - b * va) / (vb - va);
+    const double first_guess = interpolated_crossing(guard, d, b, state, ua, ub);
+    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9) && ub_true > kLocateResidual;
+         ++iter) {
+      double t = iter == 0 ? first_guess : (a * ub - b * ua) / (ub - ua);
       if (!(t > a && t < b)) t = 0.5 * (a + b);
-      const double v = value_at(t, trial_);
-      if (v > kGuardTolerance) {
+      const double u = excess_at(t, trial_);
+      if (u > 0.0) {
         b = t;
-        vb = v;
+        ub = ub_true = u;
         copy_state(trial_, state);
-        if (side == +1) va *= 0.5;
+        if (side == +1) ua *= 0.5;
         side = +1;
       } else {
         a = t;
-        va = v;
-        if (side == -1) vb *= 0.5;
+        ua = u;
+        if (side == -1) ub *= 0.5;
         side = -1;
       }
+    }
+    return b;
+  }
+
+  // Where the guard crosses along the cubic Hermite curve of q through start_ (t = 0) and
+  // `end` (t = b), found on that curve alone (kinematics, no integration): a first guess that
+  // saves the costly re-integrations of the regula falsi most of their work. Before the crossing
+  // the motion is smooth, so the curve is within O(b⁴) of the integrator's path.
+  double interpolated_crossing(int guard, int d, double b, const SimState& end, double ua,
+                               double ub) {
+    auto excess_on_curve = [&](double t) {
+      const double s = t / b, s2 = s * s, s3 = s2 * s;
+      const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
+                   h11 = s3 - s2;
+      curve_.q = h00 * start_.q + (h10 * b) * start_.qd + h01 * end.q + (h11 * b) * end.qd;
+      return d * keeper_.values(curve_)[guard] - kGuardTolerance;
+    };
+    double a = 0.0;
+    int side = 0;
+    for (int iter = 0; iter < 60 && b - a > 1e-14 * b; ++iter) {
+      double t = (a * ub - b * ua) / (ub - ua);
+      if (!(t > a && t < b)) t = 0.5 * (a + b);
+      const double u = excess_on_curve(t);
+      if (u > 0.0) {
+        b = t;
+        ub = u;
+        if (side == +1) ua *= 0.5;
+        side = +1;
+      } else {
+        a = t;
+        ua = u;
+        if (side == -1) ub *= 0.5;
+        side = -1;
+      }
+      if (std::abs(u) < 1e-16) break;
     }
     return b;
   }
@@ -256,8 +339,10 @@ class FixedStepper {
   const SimOptions& options_;
   EventKeeper& keeper_;
   FixedStepIntegrator integrator_;
-  SimState start_, trial_;
+  SimState start_, trial_, curve_;  // curve_: a point of the Hermite curve (its q only)
   std::vector<double> g0_;
+  std::vector<char> located_;  // the guards locate() has refined in this step
+  double proposal_ = 0.0;  // the error controller's next substep, reset at each grid step
 };
 
 }  // namespace
