@@ -100,6 +100,21 @@ double friction_pid(const ContactSettings& s, double anchor, const Vec2& positio
                     integral);
 }
 
+// The ground's normal force on one foot now: the sum over its points in contact.
+double foot_normal_force_N(const ContactLayout& layout, const ContactSettings& settings,
+                           const ContactStateLayout& offsets, const ModeFlags& mode,
+                           const DynamicsData& data, std::span<const double> z, int foot) {
+  double total = 0.0;
+  for (int p : layout.feet[foot].points) {
+    if (!mode[offsets.in_contact(p)]) continue;
+    const auto& at = layout.points[p].at;
+    total += ground_normal_force(settings, settings.plane.height_m(point_position(data, at.link, at.position_m)),
+                                 settings.plane.height_m(point_velocity(data, at.link, at.position_m)),
+                                 z[offsets.ground_integral(p)]);
+  }
+  return total;
+}
+
 }  // namespace
 
 void contact_forces(const ContactLayout& layout, const ContactSettings& settings,
@@ -151,6 +166,68 @@ void contact_forces(const ContactLayout& layout, const ContactSettings& settings
     out.slide_m[f] = settings.plane.along_m(position) - anchor;
     zdot[i_int] = integral_rate;
     out.forces[foot.friction_point].force_N += settings.plane.force_N(0.0, fx);
+  }
+}
+
+namespace {
+
+/// m += k a aᵀ, written out so that it never needs a temporary.
+void add_outer(MatX& m, double k, const VecX& a) {
+  for (Eigen::Index c = 0; c < a.size(); ++c) {
+    if (a[c] == 0.0) continue;
+    m.col(c) += (k * a[c]) * a;
+  }
+}
+
+/// A PID force along `axis` at a point: its generalized direction a = Jᵀ axis and the derivatives
+/// of τ = a (Kp e + Kd ė + Ki ∫e), e = target - axis·p, into the blocks.
+void add_pid_point(const PidGains& gains, const VecX& a, int integral_index, MatX& tau_q,
+                   MatX& tau_v, MatX& tau_z) {
+  add_outer(tau_q, -gains.kp, a);
+  add_outer(tau_v, -gains.kd, a);
+  tau_z.col(integral_index) += gains.ki * a;
+}
+
+}  // namespace
+
+void add_contact_jacobian(const Model& model, const ContactLayout& layout,
+                          const ContactSettings& settings, const ContactStateLayout& offsets,
+                          const ModeFlags& mode, const DynamicsData& data,
+                          std::span<const double> z, MatX& tau_q, MatX& tau_v, MatX& tau_z,
+                          MatX& zdot_q, Eigen::Matrix<double, 2, Eigen::Dynamic>& jacobian_scratch,
+                          VecX& a) {
+  const GroundPlane& plane = settings.plane;
+  for (size_t p = 0; p < layout.points.size(); ++p) {
+    if (!mode[offsets.in_contact(p)]) continue;
+    const auto& at = layout.points[p].at;
+    point_jacobian(model, data, at.link, at.position_m, jacobian_scratch);
+    a.noalias() = jacobian_scratch.transpose() * plane.normal;
+    const int integral = offsets.ground_integral(static_cast<int>(p));
+    zdot_q.row(integral) -= a.transpose();  // ż = -h
+    const double height = plane.height_m(point_position(data, at.link, at.position_m));
+    const double height_rate = plane.height_m(point_velocity(data, at.link, at.position_m));
+    const double unclamped = pid_output(settings.ground, -height, -height_rate, z[integral]);
+    if (settings.mode == GroundMode::no_pull && unclamped < 0.0) continue;  // held at zero
+    add_pid_point(settings.ground, a, integral, tau_q, tau_v, tau_z);
+  }
+  for (size_t f = 0; f < layout.feet.size(); ++f) {
+    const auto& foot = layout.feet[f];
+    const int foot_index = static_cast<int>(f);
+    if (foot.friction_point < 0 || !foot_in_contact(layout, offsets, mode, foot_index)) continue;
+    const auto& at = layout.points[foot.friction_point].at;
+    const int integral = offsets.friction_integral(foot_index);
+    const int anchor = offsets.anchor(foot_index);
+    if (settings.coulomb_mu) {
+      const double total = foot_normal_force_N(layout, settings, offsets, mode, data, z, foot_index);
+      const double fx = friction_pid(settings, z[anchor], point_position(data, at.link, at.position_m),
+                                     point_velocity(data, at.link, at.position_m), z[integral]);
+      if (std::abs(fx) > *settings.coulomb_mu * std::max(total, 0.0)) continue;  // slipping
+    }
+    point_jacobian(model, data, at.link, at.position_m, jacobian_scratch);
+    a.noalias() = jacobian_scratch.transpose() * plane.tangent;
+    zdot_q.row(integral) -= a.transpose();  // ż = anchor - x
+    add_pid_point(settings.friction, a, integral, tau_q, tau_v, tau_z);
+    tau_z.col(anchor) += settings.friction.kp * a;
   }
 }
 
@@ -230,15 +307,7 @@ bool relatch_slipping_anchors(const ContactLayout& layout, const ContactSettings
     const int foot_index = static_cast<int>(f);
     const auto& foot = layout.feet[f];
     if (foot.friction_point < 0 || !foot_in_contact(layout, offsets, mode, foot_index)) continue;
-    double total = 0.0;
-    for (int p : foot.points) {
-      if (!mode[offsets.in_contact(p)]) continue;
-      const auto& at = layout.points[p].at;
-      total += ground_normal_force(
-          settings, settings.plane.height_m(point_position(data, at.link, at.position_m)),
-          settings.plane.height_m(point_velocity(data, at.link, at.position_m)),
-          z[offsets.ground_integral(p)]);
-    }
+    const double total = foot_normal_force_N(layout, settings, offsets, mode, data, z, foot_index);
     const double limit = *settings.coulomb_mu * std::max(total, 0.0);
     const auto& at = layout.points[foot.friction_point].at;
     const Vec2 position = point_position(data, at.link, at.position_m);

@@ -133,6 +133,21 @@ void contact_forces(const ContactLayout& layout, const ContactSettings& settings
                     const DynamicsData& data, std::span<const double> z, std::span<double> zdot,
                     ContactOutput& out);
 
+/// The derivatives of contact_forces() at the current kinematics (forward_kinematics already run
+/// with q and qd), added into the blocks of a System's StiffJacobian: ∂τ/∂q, ∂τ/∂qd, ∂τ/∂z of the
+/// generalized contact forces and ∂ż/∂q of the contact integrals (z indices are the SimState's).
+/// A point force n F with F = Kp(-h) + Kd(-ḣ) + Ki ∫, h = n·p, gives τ = a F with a = Jᵀn, so
+/// ∂τ/∂q = -Kp a aᵀ, ∂τ/∂qd = -Kd a aᵀ, ∂τ/∂∫ = Ki a (the friction PID the same along the
+/// tangent, with ∂τ/∂anchor = Kp b). Left out, as in StiffJacobian: the change of a with q. A
+/// force held at a clamp (no_pull at zero, the Coulomb limit) has no derivative there.
+/// `jacobian_scratch` and `direction_scratch` are sized by the caller (2 x nq, nq).
+void add_contact_jacobian(const Model& model, const ContactLayout& layout,
+                          const ContactSettings& settings, const ContactStateLayout& offsets,
+                          const ModeFlags& mode, const DynamicsData& data,
+                          std::span<const double> z, MatX& tau_q, MatX& tau_v, MatX& tau_z,
+                          MatX& zdot_q, Eigen::Matrix<double, 2, Eigen::Dynamic>& jacobian_scratch,
+                          VecX& direction_scratch);
+
 /// Guard of a contact point: its height above the ground plane. A point out of contact (signal on) touches down when its
 /// guard crosses zero downward; a point in contact lifts off when it crosses upward.
 /// Direction of the crossing that matters now: -1 down, +1 up, 0 none (signal off).

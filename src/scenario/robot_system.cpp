@@ -16,7 +16,9 @@ RobotSystem::RobotSystem(RobotSetup setup)
       tau_(VecX::Zero(setup_.model->nq())),
       contact_out_(layout_),
       forces_(layout_.points.size() + setup_.pushes.size()),
-      samples_(setup_.trajectory ? setup_.trajectory->columns() : 0) {
+      samples_(setup_.trajectory ? setup_.trajectory->columns() : 0),
+      point_jacobian_(2, setup_.model->nq()),
+      direction_(setup_.model->nq()) {
   std::stable_sort(setup_.signals.begin(), setup_.signals.end(),
                    [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
   for (const auto& e : setup_.signals) event_times_.push_back(e.time_s);
@@ -60,27 +62,32 @@ std::string RobotSystem::extra_state_name(int i) const {
   return "friction anchor of " + layout_.feet[c - contact_state_.points - contact_state_.feet].name;
 }
 
+RobotSystem::ServoCommand RobotSystem::servo_command(size_t s, const SimState& state) const {
+  const JointServo& servo = setup_.servos[s];
+  ServoCommand command{servo.hold_angle_rad, 0.0, {}};
+  if (servo.trajectory_column >= 0) {
+    command.desired_rad = samples_[servo.trajectory_column].angle_rad;
+    command.desired_rate_radps = samples_[servo.trajectory_column].rate_radps;
+  }
+  const int c = servo.coordinate;
+  command.pid = limited_pid(servo.gains, command.desired_rad - state.q[c],
+                            command.desired_rate_radps - state.qd[c], state.z[s],
+                            servo.torque_limit_Nm);
+  return command;
+}
+
 void RobotSystem::servo_torques(double t, const SimState& state, std::span<double> zdot,
                                 RobotOutputs* out) {
   if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
   tau_.setZero();
   for (size_t s = 0; s < setup_.servos.size(); ++s) {
-    const JointServo& servo = setup_.servos[s];
-    double desired = servo.hold_angle_rad, desired_rate = 0.0;
-    if (servo.trajectory_column >= 0) {
-      desired = samples_[servo.trajectory_column].angle_rad;
-      desired_rate = samples_[servo.trajectory_column].rate_radps;
-    }
-    const int c = servo.coordinate;
-    const double error = desired - state.q[c];
-    const LimitedPid u = limited_pid(servo.gains, error, desired_rate - state.qd[c], state.z[s],
-                                     servo.torque_limit_Nm);
-    tau_[c] += u.output;
-    zdot[s] = u.integral_rate;
+    const ServoCommand command = servo_command(s, state);
+    tau_[setup_.servos[s].coordinate] += command.pid.output;
+    zdot[s] = command.pid.integral_rate;
     if (out) {
-      out->desired_rad[s] = desired;
-      out->desired_rate_radps[s] = desired_rate;
-      out->torque_Nm[s] = u.output;
+      out->desired_rad[s] = command.desired_rad;
+      out->desired_rate_radps[s] = command.desired_rate_radps;
+      out->torque_Nm[s] = command.pid.output;
     }
   }
 }
@@ -96,6 +103,32 @@ void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& 
   }
   gather_forces(state, contact_out_);
   forward_dynamics(model, state.q, state.qd, tau_, forces_, qdd, data_);
+}
+
+bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) {
+  const Model& model = *setup_.model;
+  mass_matrix(model, state.q, jacobian.mass, data_);
+  jacobian.clear_stiffness();
+  if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
+  for (size_t s = 0; s < setup_.servos.size(); ++s) {
+    const JointServo& servo = setup_.servos[s];
+    const int c = servo.coordinate;
+    const LimitedPid u = servo_command(s, state).pid;
+    const int integral = static_cast<int>(s);
+    if (u.integral_rate != 0.0 || !u.saturated) jacobian.zdot_q(integral, c) -= 1.0;  // ż = e
+    if (u.saturated) continue;  // held at the limit: no derivative
+    jacobian.tau_q(c, c) -= servo.gains.kp;
+    jacobian.tau_v(c, c) -= servo.gains.kd;
+    jacobian.tau_z(c, integral) += servo.gains.ki;
+  }
+  if (setup_.ground) {
+    forward_kinematics(model, state.q, state.qd, data_);
+    add_contact_jacobian(model, layout_, setup_.contact, contact_state_, state.mode, data_,
+                         std::span<const double>(state.z.data(), state.z.size()), jacobian.tau_q,
+                         jacobian.tau_v, jacobian.tau_z, jacobian.zdot_q, point_jacobian_,
+                         direction_);
+  }
+  return true;
 }
 
 void RobotSystem::guards(const SimState& state, std::span<double> g) {

@@ -83,6 +83,9 @@ class RobotSystem final : public System {
   int nz() const override { return static_cast<int>(setup_.servos.size()) + contact_state_.z_size(); }
   int nmode() const override { return push_mode_offset() + static_cast<int>(setup_.pushes.size()); }
   void derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) override;
+  /// The servo and contact forces' derivatives, analytic (see StiffJacobian): the servos give
+  /// ∂τ/∂θ = -Kp, ∂τ/∂θ̇ = -Kd, ∂τ/∂∫ = Ki on their joint, the contacts add_contact_jacobian.
+  bool stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) override;
   std::string coordinate_name(int i) const override;
   std::string extra_state_name(int i) const override;
 
@@ -108,6 +111,12 @@ class RobotSystem final : public System {
   const ContactStateLayout& contact_state() const { return contact_state_; }
 
  private:
+  /// What servo s asks for in this state, its desired angle from samples_ (already sampled).
+  struct ServoCommand {
+    double desired_rad = 0.0, desired_rate_radps = 0.0;
+    LimitedPid pid;
+  };
+  ServoCommand servo_command(size_t s, const SimState& state) const;
   void servo_torques(double t, const SimState& state, std::span<double> zdot, RobotOutputs* out);
   void gather_forces(const SimState& state, const ContactOutput& contact);
   int push_mode_offset() const { return setup_.ground ? contact_state_.mode_size() : 0; }
@@ -122,6 +131,8 @@ class RobotSystem final : public System {
   std::vector<PointForce> forces_;  ///< contact forces, then the pushes
   std::vector<double> event_times_;  ///< signal switches, push starts/ends, linear trajectory knots; sorted, unique
   std::vector<TrajectorySample> samples_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> point_jacobian_;  ///< stiff_jacobian scratch
+  VecX direction_;
 };
 
 }  // namespace bipedsim

@@ -14,6 +14,32 @@
 
 namespace bipedsim {
 
+/// The stiff part of a system's dynamics linearised at one state: what the linearly implicit
+/// integrator (rosenbrock2) and CVODE's Newton iteration need to step through stiff contact and
+/// servo gains. A system whose accelerations are qdd = M(q)⁻¹ (τ(t, q, qd, z) − h(q, qd)) gives
+///   mass = M(q), tau_q = ∂τ/∂q, tau_v = ∂τ/∂qd, tau_z = ∂τ/∂z   (the stiff generalized forces τ)
+///   zdot_q = ∂ż/∂q, zdot_v = ∂ż/∂qd                               (the extra states' rates)
+/// The slowly varying terms (∂M/∂q, ∂h/∂q, ∂h/∂qd, the change of the point Jacobians) are left
+/// out: they are orders of magnitude below the gains, and a W-method (rosenbrock2) keeps its order
+/// with any matrix. ż must not depend on z, except on states whose rate is zero between events
+/// (a latched friction anchor): their increments in a step are zero, so that dependence never
+/// enters the step's linear system.
+struct StiffJacobian {
+  MatX mass, tau_q, tau_v, tau_z, zdot_q, zdot_v;
+  StiffJacobian() = default;
+  StiffJacobian(int nq, int nz)
+      : mass(MatX::Identity(nq, nq)), tau_q(MatX::Zero(nq, nq)), tau_v(MatX::Zero(nq, nq)),
+        tau_z(MatX::Zero(nq, nz)), zdot_q(MatX::Zero(nz, nq)), zdot_v(MatX::Zero(nz, nq)) {}
+  /// Zeroes every block but the mass matrix (no allocation).
+  void clear_stiffness() {
+    tau_q.setZero();
+    tau_v.setZero();
+    tau_z.setZero();
+    zdot_q.setZero();
+    zdot_v.setZero();
+  }
+};
+
 /// A continuous-time system: the right-hand side of the ODE a run integrates.
 class System {
  public:
@@ -24,6 +50,14 @@ class System {
   virtual int nz() const { return 0; }
   /// Writes qdd (size nq) and zdot (size nz), both preallocated by the caller; must not allocate.
   virtual void derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) = 0;
+  /// Fills `jacobian` (sized for this system) at this state and returns true; must not allocate.
+  /// The default returns false: the integrators then difference derivatives() instead (with the
+  /// mass matrix taken as the identity and qdd as the force), which is exact but costs 2 nq + nz
+  /// evaluations.
+  virtual bool stiff_jacobian(double /*t*/, const SimState& /*state*/,
+                              StiffJacobian& /*jacobian*/) {
+    return false;
+  }
   /// Name of coordinate i, for messages (e.g. "hip_l").
   virtual std::string coordinate_name(int i) const { return "q[" + std::to_string(i) + "]"; }
   /// Name of extra state i, for messages.
@@ -64,6 +98,8 @@ class PassiveSystem final : public System {
   explicit PassiveSystem(const Model& model);
   int nq() const override { return model_.nq(); }
   void derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) override;
+  /// No stiff forces: only the mass matrix.
+  bool stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) override;
   std::string coordinate_name(int i) const override;
   const Model& model() const { return model_; }
 
