@@ -49,7 +49,7 @@ const KeySpec& format_spec() {
       {"model"},
       {"gravity_mps2"},
       {"duration_s"},
-      {"integrator", Kind::map, {{"type"}, {"dt_s"}, {"rtol"}, {"atol"}, {"max_step_s"}}},
+      {"integrator", Kind::map, {{"type"}, {"dt_s"}, {"rtol"}, {"atol"}, {"max_step_s"}, {"jacobian"}}},
       {"output", Kind::map, {{"rate_hz"}}},
       {"initial", Kind::map, {{"q", Kind::names}, {"qd", Kind::names}}},
       {"trajectory", Kind::map, {{"file"}, {"interpolation"}}},
@@ -430,19 +430,35 @@ void read_integrator(Scenario& s, const Entries& top, const YAML::Node& root, co
     }
     r.fail(n, path, fmt::format("'{}' {}; integrator.type is {}", path, why, kind));
   };
+  const bool rosenbrock = s.options.integrator == IntegratorKind::rosenbrock2;
   if (fixed) {
-    for (const char* key : {"rtol", "atol", "max_step_s"})
+    for (const char* key : {"max_step_s", "jacobian"})
       misused(key, "is only for cvode (the fixed-step integrators take dt_s)");
+    if (!rosenbrock)
+      for (const char* key : {"rtol", "atol"})
+        misused(key, "is only for cvode and rosenbrock2 (the other fixed-step integrators take "
+                     "dt_s alone)");
     if (!dt.IsDefined())
       r.fail(type_from_set ? type : node.IsDefined() ? node : root,
              type_from_set ? "integrator.type" : "integrator",
              fmt::format("missing key 'dt_s' in 'integrator': {} takes a fixed time step{} (the "
                          "paper's ground needs dt_s <= 2e-5 with rk4, 5e-5 with "
-                         "semi_implicit_euler)",
+                         "semi_implicit_euler; rosenbrock2 takes 1e-3)",
                          kind, type_from_set ? "; add --set integrator.dt_s=..." : ""));
     s.options.dt_s = r.positive(dt, "integrator.dt_s");
+    if (rosenbrock) {
+      if (const YAML::Node n = find(e, "rtol"); n.IsDefined())
+        s.options.error_control.rtol = r.positive(n, "integrator.rtol");
+      if (const YAML::Node n = find(e, "atol"); n.IsDefined()) {
+        s.options.error_control.atol = r.positive(n, "integrator.atol");
+        if (!s.options.error_control.enabled())
+          r.fail(n, "integrator.atol", "'integrator.atol' needs 'rtol' with rosenbrock2 (rtol "
+                                       "switches its error control on)");
+      }
+    }
   } else {
-    misused("dt_s", "is only for the fixed-step integrators (rk4, semi_implicit_euler); cvode "
+    misused("dt_s", "is only for the fixed-step integrators (rk4, semi_implicit_euler, "
+                    "rosenbrock2); cvode "
                     "chooses its own steps (limit them with max_step_s)");
     if (const YAML::Node n = find(e, "rtol"); n.IsDefined())
       s.options.cvode.rtol = r.positive(n, "integrator.rtol");
@@ -450,6 +466,13 @@ void read_integrator(Scenario& s, const Entries& top, const YAML::Node& root, co
       s.options.cvode.atol = r.positive(n, "integrator.atol");
     if (const YAML::Node n = find(e, "max_step_s"); !absent(n))
       s.options.cvode.max_step_s = r.non_negative(n, "integrator.max_step_s");
+    if (const YAML::Node n = find(e, "jacobian"); n.IsDefined()) {
+      const std::string how = r.text(n, "integrator.jacobian");
+      if (how != "analytic" && how != "finite_difference")
+        r.fail(n, "integrator.jacobian",
+               fmt::format("unknown jacobian '{}' (expected analytic or finite_difference)", how));
+      s.options.cvode.analytic_jacobian = how == "analytic";
+    }
   }
   if (const YAML::Node out = find(top, "output"); !absent(out)) {
     const auto oe = r.entries(out, "output", &child_spec(format_spec(), "output"));

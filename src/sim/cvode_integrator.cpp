@@ -9,6 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+
 #include <fmt/format.h>
 
 namespace bipedsim {
@@ -26,10 +28,15 @@ struct CvodeIntegrator::Impl {
   VecX qdd, zdot;
   std::vector<double> guard_values;
   std::vector<int> directions, roots;
+  // The analytic Jacobian: the system's linearisation, M⁻¹ [∂τ/∂q ∂τ/∂qd ∂τ/∂z], M's Cholesky.
+  StiffJacobian stiff;
+  MatX accel_jacobian;
+  Eigen::LLT<MatX> mass_llt;
 
   Impl(System& s, const CvodeOptions& o, const SimState& initial)
       : system(s), options(o), nq(s.nq()), nz(s.nz()), ng(s.num_guards()), work(initial),
-        qdd(VecX::Zero(nq)), zdot(VecX::Zero(nz)), guard_values(ng), directions(ng), roots(ng) {}
+        qdd(VecX::Zero(nq)), zdot(VecX::Zero(nz)), guard_values(ng), directions(ng), roots(ng),
+        stiff(nq, nz), accel_jacobian(MatX::Zero(nq, 2 * nq + nz)), mass_llt(nq) {}
 
   ~Impl() {
     if (mem) CVodeFree(&mem);
@@ -69,6 +76,28 @@ struct CvodeIntegrator::Impl {
     return 0;
   }
 
+  static int jacobian(realtype t, N_Vector yv, N_Vector /*fy*/, SUNMatrix jac, void* user,
+                      N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    self->unpack(t, yv);
+    if (!self->system.stiff_jacobian(t, self->work, self->stiff)) return -1;
+    const int nq = self->nq, nz = self->nz, n = self->size();
+    MatX& a = self->accel_jacobian;
+    a.leftCols(nq) = self->stiff.tau_q;
+    a.middleCols(nq, nq) = self->stiff.tau_v;
+    a.rightCols(nz) = self->stiff.tau_z;
+    self->mass_llt.compute(self->stiff.mass);
+    if (self->mass_llt.info() != Eigen::Success) return 1;  // recoverable: a smaller step
+    self->mass_llt.solveInPlace(a);
+    Eigen::Map<MatX> j(SUNDenseMatrix_Data(jac), n, n);  // column-major, like MatX
+    j.setZero();
+    j.block(0, nq, nq, nq).setIdentity();
+    j.middleRows(nq, nq) = a;
+    j.block(2 * nq, 0, nz, nq) = self->stiff.zdot_q;
+    j.block(2 * nq, nq, nz, nq) = self->stiff.zdot_v;
+    return 0;
+  }
+
   static int guards(realtype t, N_Vector yv, realtype* g, void* user) {
     auto* self = static_cast<Impl*>(user);
     self->unpack(t, yv);
@@ -94,6 +123,9 @@ struct CvodeIntegrator::Impl {
     matrix = SUNDenseMatrix(size(), size(), context);
     solver = SUNLinSol_Dense(y, matrix, context);
     check(CVodeSetLinearSolver(mem, solver, matrix), "linear solver");
+    // A system without an analytic Jacobian says so at once; CVODE then differences.
+    if (options.analytic_jacobian && system.stiff_jacobian(s.time_s, s, stiff))
+      check(CVodeSetJacFn(mem, jacobian), "Jacobian");
     check(CVodeSetMaxNumSteps(mem, options.max_steps), "max steps");
     if (options.max_step_s > 0) check(CVodeSetMaxStep(mem, options.max_step_s), "max step");
     if (ng > 0) {

@@ -3,6 +3,8 @@
 // CVODE's root finding on the system's guards — the open counterpart of Simulink's ode15s with
 // zero-crossing detection. Between two discrete changes (contact, a scheduled event) the system
 // is smooth; at each change the run loop calls reset(), which restarts CVODE from that state.
+// The Newton matrix's Jacobian is the system's analytic one (System::stiff_jacobian):
+//   J = [[0, I, 0], [M⁻¹ ∂τ/∂q, M⁻¹ ∂τ/∂qd, M⁻¹ ∂τ/∂z], [∂ż/∂q, ∂ż/∂qd, 0]].
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +19,10 @@ struct CvodeOptions {
   double atol = 1e-8;          ///< absolute tolerance on every state (m, rad, m·s, ...)
   double max_step_s = 0.0;     ///< 0: no limit
   long max_steps = 100000000;  ///< per advance() call
+  /// Newton's matrix from System::stiff_jacobian (the contact and servo derivatives, exact where
+  /// it matters and 2 nq + nz right-hand sides cheaper) when the system gives one; false: CVODE's
+  /// own difference quotients.
+  bool analytic_jacobian = true;
 };
 
 class CvodeIntegrator {

@@ -1,5 +1,8 @@
 #include "sim/integrator.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "model/input_error.hpp"
 
 namespace bipedsim {
@@ -10,6 +13,8 @@ std::string_view to_string(IntegratorKind kind) {
       return "semi_implicit_euler";
     case IntegratorKind::rk4:
       return "rk4";
+    case IntegratorKind::rosenbrock2:
+      return "rosenbrock2";
     case IntegratorKind::cvode:
       return "cvode";
   }
@@ -19,9 +24,10 @@ std::string_view to_string(IntegratorKind kind) {
 IntegratorKind parse_integrator_kind(std::string_view name) {
   if (name == "semi_implicit_euler") return IntegratorKind::semi_implicit_euler;
   if (name == "rk4") return IntegratorKind::rk4;
+  if (name == "rosenbrock2") return IntegratorKind::rosenbrock2;
   if (name == "cvode") return IntegratorKind::cvode;
   throw InputError("unknown integrator '" + std::string(name) +
-                   "'; expected semi_implicit_euler, rk4 or cvode");
+                   "'; expected semi_implicit_euler, rk4, rosenbrock2 or cvode");
 }
 
 FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
@@ -29,7 +35,15 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
       a1_(VecX::Zero(nq)), a2_(VecX::Zero(nq)), a3_(VecX::Zero(nq)), a4_(VecX::Zero(nq)),
       v2_(VecX::Zero(nq)), v3_(VecX::Zero(nq)), v4_(VecX::Zero(nq)),
       zd1_(VecX::Zero(nz)), zd2_(VecX::Zero(nz)), zd3_(VecX::Zero(nz)), zd4_(VecX::Zero(nz)),
-      stage_(nq, nz) {}
+      stage_(nq, nz) {
+  if (kind != IntegratorKind::rosenbrock2) return;
+  jacobian_ = StiffJacobian(nq, nz);
+  reduced_ = MatX::Zero(nq, nq);
+  coupling_ = MatX::Zero(nz, nq);
+  lu_ = Eigen::PartialPivLU<MatX>(nq);
+  for (VecX* v : {&k1q_, &k1v_, &k2q_, &k2v_, &rhs_}) *v = VecX::Zero(nq);
+  for (VecX* v : {&k1z_, &k2z_, &w_}) *v = VecX::Zero(nz);
+}
 
 void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
   switch (kind_) {
@@ -38,6 +52,9 @@ void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
       return;
     case IntegratorKind::rk4:
       step_rk4(system, state, dt);
+      return;
+    case IntegratorKind::rosenbrock2:
+      step_rosenbrock(system, state, dt, nullptr);
       return;
     case IntegratorKind::cvode:
       break;  // not a fixed-step method: simulate() runs CvodeIntegrator instead
@@ -89,6 +106,119 @@ void FixedStepIntegrator::step_rk4(System& system, SimState& state, double dt) {
   state.qd += h6 * (a1_ + 2.0 * a2_ + 2.0 * a3_ + a4_);
   state.z += h6 * (zd1_ + 2.0 * zd2_ + 2.0 * zd3_ + zd4_);
   state.time_s = t + dt;
+}
+
+double FixedStepIntegrator::step_estimated(System& system, SimState& state, double dt,
+                                           const ErrorControl& control) {
+  if (kind_ != IntegratorKind::rosenbrock2) {
+    step(system, state, dt);
+    return 0.0;
+  }
+  return step_rosenbrock(system, state, dt, &control);
+}
+
+namespace {
+// ROS2's γ (see the header): 1 - 1/√2.
+constexpr double kRos2Gamma = 0.29289321881345247560;
+}  // namespace
+
+void FixedStepIntegrator::linearise(System& system, const SimState& state) {
+  if (system.stiff_jacobian(state.time_s, state, jacobian_)) return;
+  // No analytic Jacobian: difference derivatives(), with M = I so that "τ" is qdd itself.
+  // The ż columns of z are left out as the contract of StiffJacobian says.
+  const int nq = static_cast<int>(state.q.size()), nz = static_cast<int>(state.z.size());
+  jacobian_.mass.setIdentity();
+  system.derivatives(state.time_s, state, a1_, zd1_);
+  stage_.time_s = state.time_s;
+  stage_.q = state.q;
+  stage_.qd = state.qd;
+  stage_.z = state.z;
+  stage_.mode = state.mode;
+  auto column = [&](double& x, MatX& dtau, MatX* dzdot, int col) {
+    const double saved = x;
+    const double delta = 1e-7 * std::max(1.0, std::abs(saved));
+    x = saved + delta;
+    system.derivatives(stage_.time_s, stage_, a2_, zd2_);
+    x = saved;
+    dtau.col(col) = (a2_ - a1_) / delta;
+    if (dzdot) dzdot->col(col) = (zd2_ - zd1_) / delta;
+  };
+  for (int j = 0; j < nq; ++j) column(stage_.q[j], jacobian_.tau_q, &jacobian_.zdot_q, j);
+  for (int j = 0; j < nq; ++j) column(stage_.qd[j], jacobian_.tau_v, &jacobian_.zdot_v, j);
+  for (int j = 0; j < nz; ++j) column(stage_.z[j], jacobian_.tau_z, nullptr, j);
+}
+
+// W = I - g J with J = [[0, I, 0], [M⁻¹Kq, M⁻¹Kv, M⁻¹Kz], [Zq, Zv, 0]]. Its three block rows,
+//   kq = rq + g kv,   M kv - g (Kq kq + Kv kv + Kz kz) = M rv,   kz = rz + g (Zq kq + Zv kv),
+// reduce to one nq x nq system in kv: with C = g (Zv + g Zq) and w = rz + g Zq rq,
+//   (M - g Kv - g² Kq - g Kz C) kv = M rv + g Kq rq + g Kz w,   kz = w + C kv.
+// Kz has a column per extra state and most are zero (a servo's integral acts on one joint, a
+// point out of contact on none): Kz C is summed over the nonzero columns only.
+void FixedStepIntegrator::factorise(double g) {
+  const StiffJacobian& j = jacobian_;
+  coupling_ = g * (j.zdot_v + g * j.zdot_q);
+  reduced_ = j.mass - g * j.tau_v - (g * g) * j.tau_q;
+  for (Eigen::Index k = 0; k < j.tau_z.cols(); ++k) {
+    if (j.tau_z.col(k).isZero(0.0)) continue;
+    for (Eigen::Index c = 0; c < reduced_.cols(); ++c)
+      if (coupling_(k, c) != 0.0) reduced_.col(c) -= (g * coupling_(k, c)) * j.tau_z.col(k);
+  }
+  lu_.compute(reduced_);
+}
+
+void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz,
+                                      VecX& kq, VecX& kv, VecX& kz) {
+  const StiffJacobian& j = jacobian_;
+  w_ = rz;
+  w_.noalias() += g * (j.zdot_q * rq);
+  rhs_.noalias() = j.mass * rv;
+  rhs_.noalias() += g * (j.tau_q * rq);
+  rhs_.noalias() += g * (j.tau_z * w_);
+  kv = lu_.solve(rhs_);
+  kq = rq + g * kv;
+  kz = w_;
+  kz.noalias() += coupling_ * kv;
+}
+
+// ROS2: W k1 = f(t, x);  W k2 = f(t + h, x + h k1) - 2 k1;  x+ = x + 3/2 h k1 + 1/2 h k2.
+// Its embedded first-order solution x + h k1 gives the error estimate h/2 (k1 + k2).
+double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, double dt,
+                                            const ErrorControl* control) {
+  const double t = state.time_s;
+  const double g = kRos2Gamma * dt;
+  linearise(system, state);
+  factorise(g);
+
+  system.derivatives(t, state, a1_, zd1_);
+  solve_stage(g, state.qd, a1_, zd1_, k1q_, k1v_, k1z_);
+
+  stage_.time_s = t + dt;
+  stage_.mode = state.mode;
+  stage_.q = state.q + dt * k1q_;
+  stage_.qd = state.qd + dt * k1v_;
+  stage_.z = state.z + dt * k1z_;
+  system.derivatives(stage_.time_s, stage_, a2_, zd2_);
+  v2_ = stage_.qd - 2.0 * k1q_;
+  a2_ -= 2.0 * k1v_;
+  zd2_ -= 2.0 * k1z_;
+  solve_stage(g, v2_, a2_, zd2_, k2q_, k2v_, k2z_);
+
+  double error = 0.0;
+  if (control) {
+    // Max norm over q and qd of |h/2 (k1 + k2)| / (atol + rtol |x|).
+    const double half = 0.5 * dt;
+    for (Eigen::Index i = 0; i < state.q.size(); ++i) {
+      const double eq = half * std::abs(k1q_[i] + k2q_[i]);
+      const double ev = half * std::abs(k1v_[i] + k2v_[i]);
+      error = std::max({error, eq / (control->atol + control->rtol * std::abs(state.q[i])),
+                        ev / (control->atol + control->rtol * std::abs(state.qd[i]))});
+    }
+  }
+  state.q += (1.5 * dt) * k1q_ + (0.5 * dt) * k2q_;
+  state.qd += (1.5 * dt) * k1v_ + (0.5 * dt) * k2v_;
+  state.z += (1.5 * dt) * k1z_ + (0.5 * dt) * k2z_;
+  state.time_s = t + dt;
+  return error;
 }
 
 }  // namespace bipedsim

@@ -1,8 +1,19 @@
 #pragma once
 // Fixed-step integrators over a System. Each integrator owns the scratch it needs, sized once
 // for the system, so step() never allocates.
+//
+// rosenbrock2 is the one for stiff gains: the paper's ground (Kp 1.8e6 N/m) and servos make the
+// explicit methods take 1e-5 s steps; a linearly implicit method takes 1e-3 s ones. It is ROS2
+// (Verwer, Spee, Blom, Hundsdorfer, SIAM J. Sci. Comput. 20 (1999) 1456): two stages sharing one
+// matrix W = I - γ h J, second order for any W (a W-method, so the Jacobian may be approximate),
+// L-stable. γ = 1 - 1/√2: its error constant is 34 times smaller than that of γ = 1 + 1/√2.
+// J comes from System::stiff_jacobian (the analytic derivatives of the contact and servo
+// forces); the step's linear system is reduced to the nq velocity increments, so it costs one
+// nq x nq LU (9 x 9 for the paper's biped).
 #include <string>
 #include <string_view>
+
+#include <Eigen/LU>
 
 #include "sim/system.hpp"
 
@@ -12,14 +23,23 @@ namespace bipedsim {
 enum class IntegratorKind {
   semi_implicit_euler,  ///< symplectic Euler: qd += dt qdd; q += dt qd_new; z += dt zdot
   rk4,                  ///< classic fourth-order Runge-Kutta on (q, qd, z)
+  rosenbrock2,          ///< linearly implicit, second order, L-stable (ROS2): stiff gains at large steps
   cvode,                ///< SUNDIALS CVODE, variable-step BDF with root finding (stiff contact)
 };
 
-/// The name a scenario file uses: "semi_implicit_euler", "rk4" or "cvode".
+/// The name a scenario file uses: "semi_implicit_euler", "rk4", "rosenbrock2" or "cvode".
 std::string_view to_string(IntegratorKind kind);
 /// Parses a name as written by to_string. Throws InputError (without location) listing the valid
 /// names when the name is unknown.
 IntegratorKind parse_integrator_kind(std::string_view name);
+
+/// Error control of rosenbrock2 inside each step (off when rtol is 0): the step is split into
+/// substeps whose estimated local error (max over q and qd) is at most atol + rtol |x|.
+struct ErrorControl {
+  double rtol = 0.0;
+  double atol = 1e-6;
+  bool enabled() const { return rtol > 0.0; }
+};
 
 /// A fixed-step integrator for one system's sizes.
 class FixedStepIntegrator {
@@ -28,10 +48,21 @@ class FixedStepIntegrator {
   IntegratorKind kind() const { return kind_; }
   /// Advances `state` by dt (state.time_s included). Allocation-free.
   void step(System& system, SimState& state, double dt);
+  /// The same step, and its estimated local error relative to the control's tolerances (a step
+  /// is good when it is <= 1). Only rosenbrock2 estimates; the others return 0.
+  double step_estimated(System& system, SimState& state, double dt, const ErrorControl& control);
 
  private:
   void step_euler(System& system, SimState& state, double dt);
   void step_rk4(System& system, SimState& state, double dt);
+  double step_rosenbrock(System& system, SimState& state, double dt, const ErrorControl* control);
+  /// Fills jacobian_ at `state`: the system's analytic one, else by differencing derivatives().
+  void linearise(System& system, const SimState& state);
+  /// Factorises the reduced matrix of W = I - g J (g = γ h) for the current jacobian_.
+  void factorise(double g);
+  /// Solves W (kq, kv, kz) = (rq, rv, rz) with the last factorisation.
+  void solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz, VecX& kq, VecX& kv,
+                   VecX& kz);
 
   IntegratorKind kind_;
   // Scratch: accelerations and extra-state rates of each stage, and a stage state.
@@ -39,6 +70,11 @@ class FixedStepIntegrator {
   VecX v2_, v3_, v4_;  // qd at the stages 2..4 (q' of those stages)
   VecX zd1_, zd2_, zd3_, zd4_;
   SimState stage_;
+  // rosenbrock2: the linearisation, the reduced matrix and its LU, the stage increments.
+  StiffJacobian jacobian_;
+  MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
+  Eigen::PartialPivLU<MatX> lu_;
+  VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_, w_;
 };
 
 }  // namespace bipedsim

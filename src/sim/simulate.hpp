@@ -6,7 +6,9 @@
 // Events are located in time, not noticed at the next step: with CVODE by its root finding;
 // with the fixed-step integrators by re-integrating the step from its start to the crossing
 // (Illinois regula falsi on the guard, to 1e-12 of the step), applying the event there, and
-// integrating the rest of the step. The output grid stays aligned either way.
+// integrating the rest of the step. The output grid stays aligned either way. rosenbrock2 with
+// error control splits a step into substeps (a touchdown's 30 µs transient) and locates events
+// within each substep the same way.
 #include <functional>
 #include <string>
 
@@ -29,6 +31,10 @@ struct SimOptions {
   IntegratorKind integrator = IntegratorKind::rk4;
   double output_rate_hz = 100.0;
   CvodeOptions cvode;
+  /// rosenbrock2 only: split each dt into error-controlled substeps (off by default). Each dt
+  /// starts with one trial of the whole step, so the result depends on the state alone (a run
+  /// paused and resumed gives the same bits).
+  ErrorControl error_control;
   /// More guard events than this within one step (or one output interval with CVODE) is taken
   /// as a Zeno run (events piling up) and stops the run.
   int max_events_per_step = 10000;
