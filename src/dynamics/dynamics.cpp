@@ -115,6 +115,12 @@ void bias_forces(const Model& model, const VecX& q, const VecX& qd, VecX& bias,
 void forward_dynamics(const Model& model, const VecX& q, const VecX& qd, const VecX& tau,
                       std::span<const PointForce> forces, VecX& qdd, DynamicsData& data) {
   forward_kinematics(model, q, qd, data);
+  forward_dynamics_at_kinematics(model, qd, tau, forces, qdd, data);
+}
+
+void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const VecX& tau,
+                                    std::span<const PointForce> forces, VecX& qdd,
+                                    DynamicsData& data) {
   gather_external_forces(forces, data);
   const auto& links = model.links();
   const int n = static_cast<int>(links.size());
@@ -157,6 +163,10 @@ void forward_dynamics(const Model& model, const VecX& q, const VecX& qd, const V
 
 void mass_matrix(const Model& model, const VecX& q, MatX& mass, DynamicsData& data) {
   forward_kinematics(model, q, VecX(), data);
+  mass_matrix_at_kinematics(model, mass, data);
+}
+
+void mass_matrix_at_kinematics(const Model& model, MatX& mass, DynamicsData& data) {
   const auto& links = model.links();
   const int n = static_cast<int>(links.size());
   for (int i = 0; i < n; ++i) data.articulated[i] = links[i].inertia;  // composite inertias

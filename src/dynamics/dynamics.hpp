@@ -46,12 +46,21 @@ void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, Dynam
 void forward_dynamics(const Model& model, const VecX& q, const VecX& qd, const VecX& tau,
                       std::span<const PointForce> forces, VecX& qdd, DynamicsData& data);
 
+/// forward_dynamics for the q, qd of the last forward_kinematics call (which it does not
+/// repeat): for a caller that needed the kinematics first, e.g. for contact forces.
+void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const VecX& tau,
+                                    std::span<const PointForce> forces, VecX& qdd,
+                                    DynamicsData& data);
+
 /// Generalized forces tau = M(q) qdd + h(q, qd) - J^T f (recursive Newton-Euler).
 void inverse_dynamics(const Model& model, const VecX& q, const VecX& qd, const VecX& qdd,
                       std::span<const PointForce> forces, VecX& tau, DynamicsData& data);
 
 /// Joint-space mass matrix M(q), nq x nq, symmetric positive definite (composite rigid body).
 void mass_matrix(const Model& model, const VecX& q, MatX& mass, DynamicsData& data);
+
+/// mass_matrix for the q of the last forward_kinematics call (which it does not repeat).
+void mass_matrix_at_kinematics(const Model& model, MatX& mass, DynamicsData& data);
 
 /// Bias forces h(q, qd): gravity, Coriolis and centrifugal terms (RNEA with qdd = 0).
 void bias_forces(const Model& model, const VecX& q, const VecX& qd, VecX& bias,

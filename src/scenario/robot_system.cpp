@@ -102,12 +102,13 @@ void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& 
                    std::span<const double>(state.z.data(), state.z.size()), zd, contact_out_);
   }
   gather_forces(state, contact_out_);
-  forward_dynamics(model, state.q, state.qd, tau_, forces_, qdd, data_);
+  forward_dynamics_at_kinematics(model, state.qd, tau_, forces_, qdd, data_);
 }
 
 bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) {
   const Model& model = *setup_.model;
-  mass_matrix(model, state.q, jacobian.mass, data_);
+  forward_kinematics(model, state.q, state.qd, data_);
+  mass_matrix_at_kinematics(model, jacobian.mass, data_);
   jacobian.clear_stiffness();
   if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
   for (size_t s = 0; s < setup_.servos.size(); ++s) {
@@ -122,7 +123,6 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
     jacobian.tau_z(c, integral) += servo.gains.ki;
   }
   if (setup_.ground) {
-    forward_kinematics(model, state.q, state.qd, data_);
     add_contact_jacobian(model, layout_, setup_.contact, contact_state_, state.mode, data_,
                          std::span<const double>(state.z.data(), state.z.size()), jacobian.tau_q,
                          jacobian.tau_v, jacobian.tau_z, jacobian.zdot_q, point_jacobian_,

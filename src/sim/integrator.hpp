@@ -72,6 +72,7 @@ class FixedStepIntegrator {
   SimState stage_;
   // rosenbrock2: the linearisation, the reduced matrix and its LU, the stage increments.
   StiffJacobian jacobian_;
+  SimState linearised_at_;  // the state jacobian_ belongs to (empty: none yet)
   MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
   Eigen::PartialPivLU<MatX> lu_;
   VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_, w_;
