@@ -74,9 +74,13 @@ std::string describe_non_finite(const System& system, const SimState& state) {
 // located at a crossing sits within round-off of zero and must not fire the opposite event.
 constexpr double kGuardTolerance = 1e-12;
 // A located crossing may leave the state this far past the tolerance (m or the guard's unit).
-constexpr double kLocateResidual = 1e-12;
+constexpr double kLocateResidual = 1e-10;
 // The shortest substep the error control takes; one this short is taken whatever its error.
 constexpr double kMinSubstep_s = 1e-9;
+
+bool same_state(const SimState& a, const SimState& b) {
+  return a.time_s == b.time_s && a.q == b.q && a.qd == b.qd && a.z == b.z && a.mode == b.mode;
+}
 
 void copy_state(const SimState& from, SimState& to) {
   to.time_s = from.time_s;
@@ -94,8 +98,14 @@ class EventKeeper {
       : system_(system), result_(result), sink_(sink), g_(system.num_guards()) {}
 
   int guards() const { return static_cast<int>(g_.size()); }
+  /// The guard values in state s. A step's end is the next one's start, and the locating asks
+  /// again at the same state: the last state's values are kept and given again while the state
+  /// (all of it: the guards may depend on any part) is the same.
   std::span<double> values(const SimState& s) {
+    if (cached_ && same_state(s, cached_state_)) return g_;
     system_.guards(s, g_);
+    copy_state(s, cached_state_);
+    cached_ = true;
     return g_;
   }
 
@@ -137,6 +147,8 @@ class EventKeeper {
   SimResult& result_;
   const EventSink& sink_;
   std::vector<double> g_;
+  SimState cached_state_;
+  bool cached_ = false;
 };
 
 /// Fixed-step integration with located events. Scratch is sized once.
@@ -155,7 +167,7 @@ class FixedStepper {
   /// differently), so a run paused and resumed gives the same bits as one run.
   std::string advance(SimState& state, double t_target, double dt) {
     int events = 0;
-    proposal_ = dt;
+    if (proposal_ <= 0.0) proposal_ = dt;
     const double t_begin = state.time_s;
     while (true) {
       events += keeper_.apply_violated(state);
@@ -205,9 +217,11 @@ class FixedStepper {
     while (true) {
       const double error = integrator_.step_estimated(system_, state, trial, control);
       // The classic controller for an embedded pair of orders 2(1): h ∝ error^(-1/2).
-      const double factor = std::clamp(0.9 / std::sqrt(std::max(error, 1e-12)), 0.2, 5.0);
+      const double factor = std::clamp(0.9 / std::sqrt(std::max(error, 1e-12)), 0.1, 5.0);
       if (error <= 1.0 || trial <= kMinSubstep_s) {
-        proposal_ = trial * factor;
+        // A step cut short by t_stop (an event, the grid) says nothing against the longer
+        // proposal: keep it.
+        proposal_ = trial >= h ? std::max(proposal_, trial * factor) : trial * factor;
         if (trial >= h) {
           state.time_s = t_stop;
           return h;
@@ -268,32 +282,37 @@ class FixedStepper {
   // on the Hermite curve of the step (interpolated_crossing), which leaves two or three
   // re-integrations to do. Leaves `state` at b and returns b.
   double refine(int guard, int d, double b, SimState& state) {
-    double a = 0.0, ua = d * g0_[guard] - kGuardTolerance;
+    // The regula falsi aims at the middle of the accepted band (0, kLocateResidual] of u, so that
+    // a trial landing near the root from either side can end it.
+    constexpr double kAim = 0.5 * kLocateResidual;
     auto excess_at = [&](double t, SimState& s) {
       copy_state(start_, s);
       integrator_.step(system_, s, t);
       s.time_s = start_.time_s + t;
       return d * keeper_.values(s)[guard] - kGuardTolerance;
     };
-    double ub = excess_at(b, state);
-    double ub_true = ub;  // Illinois halves ub; the stop test needs the real excess
+    double a = 0.0;
+    double wa = d * g0_[guard] - kGuardTolerance - kAim;  // w = u - kAim: < 0 at a, > 0 at b
+    double u = excess_at(b, state);
+    if (u <= kLocateResidual) return b;
+    double wb = u - kAim;
+    const double first_guess = interpolated_crossing(guard, d, b, state, wa + kAim, u);
     int side = 0;
-    const double first_guess = interpolated_crossing(guard, d, b, state, ua, ub);
-    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9) && ub_true > kLocateResidual;
-         ++iter) {
-      double t = iter == 0 ? first_guess : (a * ub - b * ua) / (ub - ua);
+    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9); ++iter) {
+      double t = iter == 0 ? first_guess : (a * wb - b * wa) / (wb - wa);
       if (!(t > a && t < b)) t = 0.5 * (a + b);
-      const double u = excess_at(t, trial_);
-      if (u > 0.0) {
+      u = excess_at(t, trial_);
+      if (u > 0.0) {  // past the crossing: the new b, and done when within the band
         b = t;
-        ub = ub_true = u;
         copy_state(trial_, state);
-        if (side == +1) ua *= 0.5;
+        if (u <= kLocateResidual) break;
+        wb = u - kAim;
+        if (side == +1) wa *= 0.5;
         side = +1;
       } else {
         a = t;
-        ua = u;
-        if (side == -1) ub *= 0.5;
+        wa = u - kAim;
+        if (side == -1) wb *= 0.5;
         side = -1;
       }
     }
@@ -342,7 +361,11 @@ class FixedStepper {
   SimState start_, trial_, curve_;  // curve_: a point of the Hermite curve (its q only)
   std::vector<double> g0_;
   std::vector<char> located_;  // the guards locate() has refined in this step
-  double proposal_ = 0.0;  // the error controller's next substep, reset at each grid step
+  // The error controller's next substep, carried from grid step to grid step (0: none yet). Like
+  // CVODE's history it lives in the run, not in SimState: a run resumed from a copy of its state
+  // starts the controller afresh, so with error control it agrees with the uninterrupted run to
+  // the tolerance, not to the bit (without error control it is bit for bit).
+  double proposal_ = 0.0;
 };
 
 }  // namespace

@@ -31,9 +31,8 @@ struct SimOptions {
   IntegratorKind integrator = IntegratorKind::rk4;
   double output_rate_hz = 100.0;
   CvodeOptions cvode;
-  /// rosenbrock2 only: split each dt into error-controlled substeps (off by default). Each dt
-  /// starts with one trial of the whole step, so the result depends on the state alone (a run
-  /// paused and resumed gives the same bits).
+  /// rosenbrock2 only: split each dt into error-controlled substeps (off by default). The
+  /// controller's next substep carries over from one dt to the next within a run.
   ErrorControl error_control;
   /// More guard events than this within one step (or one output interval with CVODE) is taken
   /// as a Zeno run (events piling up) and stops the run.
