@@ -37,7 +37,8 @@ struct StandRun {
   double max_slide_m = 0.0;
 };
 
-StandRun stand(IntegratorKind kind, double dt_s, GroundMode mode = GroundMode::paper) {
+StandRun stand(IntegratorKind kind, double dt_s, GroundMode mode = GroundMode::paper,
+               ErrorControl error_control = {}, bool analytic_jacobian = true) {
   RobotSystem system(paper_stand_setup(mode));
   VecX q = VecX::Zero(9), qd = VecX::Zero(9);
   q[1] = 0.95;  // soles 10 cm above the ground
@@ -49,6 +50,8 @@ StandRun stand(IntegratorKind kind, double dt_s, GroundMode mode = GroundMode::p
   o.output_rate_hz = 1000.0;
   o.cvode.rtol = 1e-8;
   o.cvode.atol = 1e-11;
+  o.cvode.analytic_jacobian = analytic_jacobian;
+  o.error_control = error_control;
   StandRun run;
   RobotOutputs out = system.make_outputs();
   std::vector<bool> touched(system.contact_layout().points.size(), false);
@@ -115,6 +118,37 @@ TEST(PaperStand, CvodeAndSmallStepRk4Agree) {
   EXPECT_EQ(cvode.liftoffs, rk4.liftoffs);
   EXPECT_LT((cvode.final.q - rk4.final.q).lpNorm<Eigen::Infinity>(), 1e-5);
   EXPECT_LT((cvode.final.qd - rk4.final.qd).lpNorm<Eigen::Infinity>(), 1e-4);
+}
+
+TEST(PaperStand, Rosenbrock2LandsAndStandsAtMillisecondSteps) {
+  // The linearly implicit method at dt = 1e-3: 50x the step RK4 needs with the paper's ground
+  // (2e-5), and still the paper's requirements. Its first-order damping of the 30 us touchdown
+  // transient costs accuracy, not stability: it ends within 1e-4 (m, rad) of CVODE at rtol 1e-8
+  // (measured 9.4e-6; the hip height, which the requirements bound to 1 mm, is what differs).
+  const StandRun cvode = stand(IntegratorKind::cvode, 0.0);
+  const StandRun fixed = stand(IntegratorKind::rosenbrock2, 1e-3);
+  expect_paper_requirements(fixed, "rosenbrock2 fixed 1e-3");
+  EXPECT_LT((cvode.final.q - fixed.final.q).lpNorm<Eigen::Infinity>(), 1e-4);
+  std::printf("rosenbrock2 at 1e-3: %lld steps, final q differs from cvode by %.3g\n",
+              fixed.result.steps, (cvode.final.q - fixed.final.q).lpNorm<Eigen::Infinity>());
+  // With error control the touchdown is resolved in substeps: 100x closer to CVODE (9.2e-8).
+  const StandRun controlled =
+      stand(IntegratorKind::rosenbrock2, 1e-3, GroundMode::paper, ErrorControl{1e-6, 1e-8});
+  expect_paper_requirements(controlled, "rosenbrock2 rtol 1e-6");
+  EXPECT_LT((cvode.final.q - controlled.final.q).lpNorm<Eigen::Infinity>(), 2e-6);
+  std::printf("rosenbrock2 rtol 1e-6: final q differs from cvode by %.3g\n",
+              (cvode.final.q - controlled.final.q).lpNorm<Eigen::Infinity>());
+}
+
+TEST(PaperStand, CvodeWithTheAnalyticJacobianAgreesWithDifferences) {
+  // The Newton matrix changes how CVODE converges, not what it converges to: the two runs agree
+  // to the tolerance's order (rtol 1e-8 on states of order 1).
+  const StandRun analytic = stand(IntegratorKind::cvode, 0.0, GroundMode::paper, {}, true);
+  const StandRun differenced = stand(IntegratorKind::cvode, 0.0, GroundMode::paper, {}, false);
+  EXPECT_EQ(analytic.touchdowns, differenced.touchdowns);
+  EXPECT_LT((analytic.final.q - differenced.final.q).lpNorm<Eigen::Infinity>(), 1e-6);
+  std::printf("cvode steps: analytic Jacobian %lld, differences %lld\n", analytic.result.steps,
+              differenced.result.steps);
 }
 
 TEST(PaperStand, NoPullGroundStandsToo) {

@@ -1,0 +1,229 @@
+// The fixed-step integrators of src/sim/integrator.hpp, rosenbrock2 above all: its order, its
+// stability far beyond the explicit limit, the analytic Jacobian it relies on, and a step loop
+// that never allocates (for every integrator, CVODE included).
+#include "sim/integrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <new>
+
+#include "model/model.hpp"
+#include "scenario/robot_system.hpp"
+#include "sim/simulate.hpp"
+
+// Every allocation of this test program is counted, so that a test can see whether a piece of
+// code allocates (the array and sized forms all end here or in operator delete below).
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC sees operator new's malloc and warns about the free below; they are a matched pair.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace bipedsim {
+namespace {
+
+/// m x'' + c x' + k x = 0, with its analytic Jacobian (or without: the integrator differences).
+class DampedOscillator final : public System {
+ public:
+  DampedOscillator(double m, double c, double k, bool analytic) : m_(m), c_(c), k_(k), analytic_(analytic) {}
+  int nq() const override { return 1; }
+  void derivatives(double, const SimState& s, VecX& qdd, VecX&) override {
+    qdd[0] = -(c_ * s.qd[0] + k_ * s.q[0]) / m_;
+  }
+  bool stiff_jacobian(double, const SimState&, StiffJacobian& j) override {
+    if (!analytic_) return false;
+    j.mass(0, 0) = m_;
+    j.tau_q(0, 0) = -k_;
+    j.tau_v(0, 0) = -c_;
+    return true;
+  }
+  /// x(t) from x(0) = 1, x'(0) = 0 (underdamped).
+  double exact(double t) const {
+    const double zeta_w = c_ / (2 * m_), w = std::sqrt(k_ / m_ - zeta_w * zeta_w);
+    return std::exp(-zeta_w * t) * (std::cos(w * t) + zeta_w / w * std::sin(w * t));
+  }
+
+ private:
+  double m_, c_, k_;
+  bool analytic_;
+};
+
+double oscillator_error(bool analytic, double dt) {
+  DampedOscillator system(2.0, 0.4, 50.0, analytic);
+  SimState s(1, 0);
+  s.q[0] = 1.0;
+  FixedStepIntegrator integrator(IntegratorKind::rosenbrock2, 1, 0);
+  const double duration = 2.0;
+  const long steps = std::lround(duration / dt);
+  for (long i = 0; i < steps; ++i) integrator.step(system, s, dt);
+  return std::abs(s.q[0] - system.exact(duration));
+}
+
+TEST(Rosenbrock2, IsSecondOrder) {
+  // Halving the step divides the error by 4 for a second-order method (3.9-4.1 measured here,
+  // where the error is 1e-3..1e-5; the bounds allow for the constant's drift at the coarse end).
+  for (bool analytic : {true, false}) {
+    const double e1 = oscillator_error(analytic, 4e-3), e2 = oscillator_error(analytic, 2e-3),
+                 e3 = oscillator_error(analytic, 1e-3);
+    EXPECT_GT(e1 / e2, 3.6) << "analytic " << analytic;
+    EXPECT_LT(e1 / e2, 4.4) << "analytic " << analytic;
+    EXPECT_GT(e2 / e3, 3.6) << "analytic " << analytic;
+    EXPECT_LT(e2 / e3, 4.4) << "analytic " << analytic;
+    EXPECT_LT(e3, 1e-4) << "analytic " << analytic;
+  }
+  // Differencing the Jacobian changes W by ~1e-7 relative: the same answer to far below the error.
+  EXPECT_NEAR(oscillator_error(true, 1e-3), oscillator_error(false, 1e-3), 1e-8);
+}
+
+TEST(Rosenbrock2, StaysStableAndDampsFarBeyondTheExplicitLimit) {
+  // k/m = 1e8: explicit methods need dt < 2/ω = 2e-4 s. At 50x that step an L-stable method
+  // damps the mode instead of blowing up; RK4 at the same step explodes (the contrast is the
+  // point of the integrator).
+  DampedOscillator system(1.0, 1e3, 1e8, true);
+  SimState ros(1, 0), rk4(1, 0);
+  ros.q[0] = rk4.q[0] = 1.0;
+  FixedStepIntegrator rosenbrock(IntegratorKind::rosenbrock2, 1, 0), classic(IntegratorKind::rk4, 1, 0);
+  for (int i = 0; i < 100; ++i) {
+    rosenbrock.step(system, ros, 1e-2);
+    classic.step(system, rk4, 1e-2);
+    ASSERT_LE(std::abs(ros.q[0]), 1.0 + 1e-12) << "step " << i;
+  }
+  EXPECT_LT(std::abs(ros.q[0]), 1e-10);
+  EXPECT_FALSE(std::abs(rk4.q[0]) < 1.0);  // grown without bound (or no longer finite)
+}
+
+// The paper's biped standing in the ground at a state where every PID is busy.
+struct BusyStand {
+  std::unique_ptr<RobotSystem> system;
+  SimState state;
+};
+
+BusyStand busy_stand() {
+  RobotSetup setup;
+  setup.model = std::make_shared<const Model>(
+      load_model(std::string(BIPEDSIM_SOURCE_DIR) + "/examples/models/paper_biped.yaml"));
+  const Model& m = *setup.model;
+  for (size_t j = 0; j < m.actuated_coordinates().size(); ++j) {
+    JointServo s;
+    s.joint = m.actuated_joint_names()[j];
+    s.coordinate = m.actuated_coordinates()[j];
+    s.hold_angle_rad = 0.05 * static_cast<double>(j + 1);
+    setup.servos.push_back(s);
+  }
+  BusyStand b;
+  b.system = std::make_unique<RobotSystem>(setup);
+  VecX q = VecX::Zero(9), qd = VecX::Zero(9);
+  q[1] = 0.845;  // every sole point 5 mm deep
+  b.state = b.system->initial_state(0.0, q, qd);
+  for (int i = 0; i < 9; ++i) {
+    b.state.q[i] += 1e-3 * std::sin(1.0 + i);
+    b.state.qd[i] = 0.05 * std::cos(2.0 + i);
+  }
+  for (int i = 0; i < b.system->nz(); ++i) b.state.z[i] = 1e-5 * std::sin(3.0 + i);
+  return b;
+}
+
+TEST(StiffJacobian, MatchesDifferencesOfTheRobotsForces) {
+  // M ∂qdd/∂x by central differences against the analytic ∂τ/∂x. They differ by the terms the
+  // analytic one leaves out (∂h/∂q, ∂M/∂q qdd, the points' Jacobians turning): gravity and
+  // inertia, ~1e2 N·m/rad, and the geometric stiffness F ∂Jᵀ/∂q of the 9 kN point forces of a
+  // 5 mm sink, ~1e3 N·m/rad, against the ground's 1.8e6 N/m on levers of 0.1-1 m. So ∂τ/∂q
+  // agrees to 2e-2 of its size (measured 7.8e-3), ∂τ/∂qd to 1e-4 (3.6e-6); ∂τ/∂z and ∂ż/∂x are
+  // exact (5e-10 measured, the differences' round-off).
+  BusyStand b = busy_stand();
+  RobotSystem& system = *b.system;
+  const int nq = system.nq(), nz = system.nz();
+  StiffJacobian analytic(nq, nz);
+  ASSERT_TRUE(system.stiff_jacobian(0.0, b.state, analytic));
+  MatX dq(nq, nq), dv(nq, nq), dz(nq, nz), zq(nz, nq), zv(nz, nq);
+  VecX qdd_p(nq), qdd_m(nq), zd_p(nz), zd_m(nz);
+  auto difference = [&](double& x, double delta, MatX& force, MatX* rate, int col) {
+    const double saved = x;
+    x = saved + delta;
+    system.derivatives(0.0, b.state, qdd_p, zd_p);
+    x = saved - delta;
+    system.derivatives(0.0, b.state, qdd_m, zd_m);
+    x = saved;
+    force.col(col) = analytic.mass * (qdd_p - qdd_m) / (2 * delta);
+    if (rate) rate->col(col) = (zd_p - zd_m) / (2 * delta);
+  };
+  for (int j = 0; j < nq; ++j) difference(b.state.q[j], 1e-7, dq, &zq, j);
+  for (int j = 0; j < nq; ++j) difference(b.state.qd[j], 1e-6, dv, &zv, j);
+  for (int j = 0; j < nz; ++j) difference(b.state.z[j], 1e-9, dz, nullptr, j);
+  // Anchors have no rate between events (see StiffJacobian): their ż column is left out.
+  auto relative = [](const MatX& a, const MatX& fd) { return (a - fd).norm() / a.norm(); };
+  EXPECT_LT(relative(analytic.tau_q, dq), 2e-2);
+  EXPECT_LT(relative(analytic.tau_v, dv), 1e-4);
+  EXPECT_LT(relative(analytic.tau_z, dz), 1e-6);
+  EXPECT_LT(relative(analytic.zdot_q, zq), 1e-6);
+  EXPECT_LT(analytic.zdot_v.norm(), 1e-12);  // no integral's rate depends on a velocity
+  EXPECT_LT(zv.norm(), 1e-6);
+  std::printf("relative differences: tau_q %.2e tau_v %.2e tau_z %.2e zdot_q %.2e\n",
+              relative(analytic.tau_q, dq), relative(analytic.tau_v, dv),
+              relative(analytic.tau_z, dz), relative(analytic.zdot_q, zq));
+}
+
+long allocations_of(const std::function<void()>& f) {
+  const long before = g_allocations.load();
+  f();
+  return g_allocations.load() - before;
+}
+
+TEST(StepLoop, AllocatesNothingWhateverTheDuration) {
+  // simulate() allocates its scratch once (states, the integrator, CVODE's memory). Then a run
+  // 5x longer, through the same drop, touchdowns, chatter and standing, allocates no more: the
+  // steps, event location and resets allocate nothing.
+  struct Case {
+    IntegratorKind kind;
+    double dt;
+    ErrorControl control;
+  };
+  for (const Case& c : {Case{IntegratorKind::semi_implicit_euler, 2e-5, {}},
+                        Case{IntegratorKind::rk4, 2e-5, {}},
+                        Case{IntegratorKind::rosenbrock2, 1e-3, {}},
+                        Case{IntegratorKind::rosenbrock2, 1e-3, ErrorControl{1e-4, 1e-6}},
+                        Case{IntegratorKind::cvode, 1e-3, {}}}) {
+    auto run = [&](double duration) {
+      BusyStand b = busy_stand();
+      b.state.q[1] = 0.9;  // a 5 cm drop: the touchdowns are inside both runs
+      b.state.qd.setZero();
+      SimOptions o;
+      o.integrator = c.kind;
+      o.dt_s = c.dt;
+      o.error_control = c.control;
+      o.duration_s = duration;
+      o.output_rate_hz = 1000.0;
+      long samples = 0;
+      const LogSink sink = [&](const SimState&) { ++samples; };
+      SimResult result;
+      const long allocated = allocations_of([&] { result = simulate(*b.system, b.state, o, sink); });
+      EXPECT_TRUE(result.completed) << result.message;
+      EXPECT_GT(result.guard_events, 5);
+      return allocated;
+    };
+    const long short_run = run(0.2), long_run = run(1.0);
+    EXPECT_EQ(short_run, long_run) << to_string(c.kind) << (c.control.enabled() ? " controlled" : "")
+                                   << ": 0.2 s allocated " << short_run << ", 1.0 s " << long_run;
+  }
+}
+
+}  // namespace
+}  // namespace bipedsim
