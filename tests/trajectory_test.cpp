@@ -564,7 +564,7 @@ TEST(TrajectoryFile, MissingFileNamesThePath) {
     EXPECT_EQ(e.where().file, path);
     EXPECT_NE(std::string(e.what()).find(path + ": cannot open trajectory file"), std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("No such file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
   }
   EXPECT_THROW(load_trajectory(kData + "good"), InputError);  // a directory
 }

@@ -5,19 +5,15 @@
 #include "control/trajectory.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
-#include <system_error>
 #include <utility>
 
+#include "model/input_file.hpp"
 #include "model/model.hpp"
 
 namespace bipedsim {
@@ -473,6 +469,12 @@ class Parser {
                            "' after column '" + joints_.back() +
                            "'; expected one value per column: '" + header_text() + "'");
     }
+    if (time_s_.size() >= kMaxTrajectoryRows) {
+      throw InputError({file_, line_number, 0},
+                       "more than " + std::to_string(kMaxTrajectoryRows) +
+                           " rows, the most a trajectory file may have (a limit against "
+                           "runaway files); expected knots, not samples at the step rate");
+    }
     const double time = number(fields[0], time_name_, "a time in seconds", line_number);
     if (!time_s_.empty() && !(time > time_s_.back())) {
       throw InputError({file_, line_number, fields[0].column},
@@ -539,28 +541,10 @@ Trajectory parse_trajectory(const std::string& text, const std::string& file_nam
 
 Trajectory load_trajectory(const std::string& path, std::optional<Interpolation> interpolation,
                            const Model* model) {
-  std::error_code status_error;
-  if (std::filesystem::is_directory(path, status_error)) {
-    throw InputError(SourceLocation{path, 0, 0},
-                     "is a directory; expected a trajectory CSV file 'time,<joint>,<joint>,...'");
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw InputError(
-        SourceLocation{path, 0, 0},
-        "cannot open trajectory file (" +
-            (error != 0 ? std::generic_category().message(error) : std::string("unknown error")) +
-            "); expected a readable CSV file 'time,<joint>,<joint>,...'");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    throw InputError(SourceLocation{path, 0, 0},
-                     "cannot read trajectory file; expected a readable file");
-  }
-  return parse_trajectory(text.str(), path, interpolation, model);
+  return parse_trajectory(read_input_file(path, "trajectory file",
+                                          "a readable CSV file 'time,<joint>,<joint>,...'",
+                                          kMaxCsvFileBytes),
+                          path, interpolation, model);
 }
 
 }  // namespace bipedsim

@@ -95,6 +95,11 @@ class Trajectory {
   Interpolation interpolation_ = Interpolation::linear;
 };
 
+/// Most data rows a trajectory file may have (docs/trajectory_format.md, "Limits"); the file
+/// itself may be at most kMaxCsvFileBytes (64 MiB). A trajectory is knots to interpolate: a
+/// million is 1000 s at 1 kHz.
+inline constexpr std::size_t kMaxTrajectoryRows = 1'000'000;
+
 /// Parses trajectory text (the CSV format of docs/trajectory_format.md); `file_name` is used in
 /// messages. `interpolation` overrides the file's `# interpolation:` comment (default linear).
 /// If `model` is given, every joint column must name an actuated joint of the model.

@@ -6,6 +6,7 @@
 // into its three coordinates, one "link" per degree of freedom. A Model never changes once made,
 // so one Model serves any number of runs and threads (like MuJoCo's mjModel).
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -182,7 +183,13 @@ class ModelBuilder {
   ModelSpec spec_;
 };
 
-/// Reads and validates a model file (YAML). Throws InputError with file, line and expectation.
+/// Most bodies, joints or contact points a model file may list (each; docs/model_format.md,
+/// "Limits"). A sagittal-plane robot has tens; the limit keeps a runaway file from costing
+/// minutes of validation and an O(n^2) mass matrix of gigabytes.
+inline constexpr std::size_t kMaxModelEntries = 1000;
+
+/// Reads and validates a model file (YAML, at most kMaxYamlFileBytes). Throws InputError with
+/// file, line and expectation.
 Model load_model(const std::string& path);
 /// The same from text already in memory; `file_name` is used in messages.
 Model load_model_from_string(const std::string& yaml_text, const std::string& file_name);

@@ -11,15 +11,14 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "model/input_file.hpp"
 #include "model/model.hpp"
 
 namespace bipedsim {
@@ -260,6 +259,11 @@ std::vector<YAML::Node> list_of_maps(const MapReader& top, const Entry& entry, s
     top.fail_value(entry, "'" + key + "' must be a list of " + std::string(kind) + " maps, got " +
                               describe(entry.value));
   }
+  if (entry.value.size() > kMaxModelEntries) {
+    top.fail_value(entry, "'" + key + "' lists " + std::to_string(entry.value.size()) + " " +
+                              std::string(kind) + " entries, more than the " +
+                              std::to_string(kMaxModelEntries) + " a model may have");
+  }
   std::vector<YAML::Node> items;
   for (const YAML::Node& item : entry.value) {
     if (!item.IsMap()) {
@@ -413,12 +417,7 @@ ModelSpec parse_model_spec(const std::string& yaml_text, const std::string& file
   try {
     documents = YAML::LoadAll(yaml_text);
   } catch (const YAML::ParserException& error) {
-    SourceLocation where{file_name, 0, 0};
-    if (!error.mark.is_null()) {
-      where.line = error.mark.line + 1;
-      where.column = error.mark.column + 1;
-    }
-    throw InputError(where, "YAML syntax error: " + error.msg);
+    throw yaml_input_error(error, file_name, "YAML syntax error: ");
   } catch (const YAML::Exception& error) {
     throw InputError(SourceLocation{file_name, 0, 0}, std::string("YAML error: ") + error.what());
   }
@@ -475,20 +474,8 @@ Model load_model_from_string(const std::string& yaml_text, const std::string& fi
 }
 
 Model load_model(const std::string& path) {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status)) {
-    throw InputError(SourceLocation{path, 0, 0}, "cannot open the model file: no such file (expected a YAML model file)");
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw InputError(SourceLocation{path, 0, 0}, "cannot open the model file: it is a directory (expected a YAML model file)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open the model file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(SourceLocation{path, 0, 0}, "cannot read the model file");
-  return load_model_from_string(text.str(), path);
+  return load_model_from_string(
+      read_input_file(path, "the model file", "a YAML model file", kMaxYamlFileBytes), path);
 }
 
 }  // namespace bipedsim

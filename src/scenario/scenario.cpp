@@ -7,15 +7,15 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 
 #include <fmt/format.h>
+
+#include "model/input_file.hpp"
 
 namespace bipedsim {
 namespace {
@@ -69,6 +69,7 @@ const KeySpec& format_spec() {
       {"pushes", Kind::list, {
           {"*", Kind::map, {{"body"}, {"point_m"}, {"force_N"}, {"start_s"}, {"end_s"}}}}},
       {"fall", Kind::map, {{"min_hip_height_m"}, {"max_pitch_rad"}}},
+      {"limits", Kind::map, {{"max_steps"}, {"max_log_rows"}}},
   }};
   return spec;
 }
@@ -349,7 +350,8 @@ void apply_override(YAML::Node& root, const Override& o, const std::vector<const
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception& e) {
-    throw InputError(where, "the value is not valid YAML: " + e.msg);
+    // The message without yaml-cpp's line and column: a --set value is one line.
+    throw InputError(where, yaml_input_error(e, "", "the value is not valid YAML: ").message());
   }
   const std::vector<std::string> parts = split_path(o.key);
   YAML::Node current = root;
@@ -485,6 +487,35 @@ void read_integrator(Scenario& s, const Entries& top, const YAML::Node& root, co
     if (fixed) r.fail(dt, "integrator.dt_s", err.message());
     r.fail(find(top, "duration_s"), "duration_s", err.message());
   }
+}
+
+// limits, and the run's size checked against them (the plan is valid: read_integrator).
+void read_limits(Scenario& s, const Entries& top, const Reader& r) {
+  const Entries e = r.section(find(top, "limits"), "limits", &child_spec(format_spec(), "limits"));
+  if (const YAML::Node n = find(e, "max_steps"); n.IsDefined())
+    s.limits.max_steps = r.positive(n, "limits.max_steps");
+  if (const YAML::Node n = find(e, "max_log_rows"); n.IsDefined())
+    s.limits.max_log_rows = r.positive(n, "limits.max_log_rows");
+  const StepPlan plan = plan_steps(s.options);
+  const double steps = static_cast<double>(plan.steps);
+  const double rows = std::ceil(steps / static_cast<double>(plan.steps_per_output)) + 1.0;
+  const bool cvode = s.options.integrator == IntegratorKind::cvode;
+  const YAML::Node duration = find(top, "duration_s");
+  if (steps > s.limits.max_steps)
+    r.fail(duration, "duration_s",
+           fmt::format("duration_s = {:g} s is {:.4g} {} of {:g} s, more than limits.max_steps "
+                       "= {:.4g} (a guard against runs that never end); shorten the run, or "
+                       "raise the limit: --set limits.max_steps={:.4g}",
+                       s.options.duration_s, steps, cvode ? "output intervals" : "steps",
+                       plan.dt_s, s.limits.max_steps, steps));
+  if (rows > s.limits.max_log_rows)
+    r.fail(duration, "duration_s",
+           fmt::format("duration_s = {:g} s at output.rate_hz = {:g} is {:.4g} log rows, more "
+                       "than limits.max_log_rows = {:.4g} (a guard against filling the disk); "
+                       "shorten the run, lower output.rate_hz, or raise the limit: --set "
+                       "limits.max_log_rows={:.4g}",
+                       s.options.duration_s, plan.output_rate_hz, rows, s.limits.max_log_rows,
+                       rows));
 }
 
 void read_trajectory(Scenario& s, const Entries& top, const Reader& r) {
@@ -795,6 +826,7 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
 
   s.options.duration_s = r.positive(require("duration_s"), "duration_s");
   read_integrator(s, top, root, r);
+  read_limits(s, top, r);
   read_trajectory(s, top, r);
   read_servos(s, top, r);
   read_ground(s, top, r);
@@ -833,12 +865,7 @@ YAML::Node tree_with_overrides(const std::string& text, const std::string& file_
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    SourceLocation where{file_name, 0, 0};
-    if (!e.mark.is_null()) {
-      where.line = e.mark.line + 1;
-      where.column = e.mark.column + 1;
-    }
-    throw InputError(where, "not valid YAML: " + e.msg);
+    throw yaml_input_error(e, file_name, "not valid YAML: ");
   }
   for (const Override& o : overrides) {
     const auto specs = check_override_path(o);
@@ -885,11 +912,9 @@ void check_override_key(const Override& override_to_check) {
 }
 
 Scenario load_scenario(const std::filesystem::path& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(SourceLocation{path.string(), 0, 0}, "cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path.string(), overrides);
+  return parse(read_input_file(path, "the scenario file", "a YAML scenario file",
+                               kMaxYamlFileBytes),
+               path.string(), overrides);
 }
 
 Scenario load_scenario_from_string(const std::string& yaml_text, const std::string& file_name,

@@ -70,6 +70,15 @@ struct FallCriteria {
 };
 
 /// A parsed, validated scenario.
+/// Caps on the size of a run (the scenario's `limits`), checked when the scenario is read: a
+/// duration that needs more steps or log rows is refused with a message naming the limit, which
+/// --set limits.<key>=N raises. Why: a mistyped duration (1e9 s) must not run for days and fill
+/// the disk with a log; the defaults are ~100x the paper's longest runs.
+struct RunLimits {
+  double max_steps = 1e8;     ///< integrator grid steps, duration / dt (CVODE: output intervals)
+  double max_log_rows = 1e6;  ///< output samples, duration * output rate (~1.5 GB of log.csv)
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -78,6 +87,7 @@ struct Scenario {
   std::shared_ptr<const Model> model;  ///< loaded, with the gravity override applied
   std::filesystem::path trajectory_path;  ///< empty when there is no trajectory
   SimOptions options;
+  RunLimits limits;
   RobotSetup setup;   ///< servos, ground, signals, pushes, resolved against `model`
   FallCriteria fall;
   /// State at time 0: RobotSystem(setup).initial_state(0, q, qd), sized for the whole system.
