@@ -8,5 +8,5 @@ bash scripts/install_deps.sh
 BUILD_TARGET=bipedsim bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release
 scenario=${1:-examples/scenarios/paper_walk.yaml}
 name=$(basename "$scenario" .yaml)
-./build/bipedsim run "$scenario" --out "results/$name"
+./build/bipedsim run "$scenario" --out "results/$name" --force  # a second run replaces the first
 echo "results in results/$name/"

@@ -1,8 +1,9 @@
 // bipedsim: the command line. Thin: parse arguments, call the library, print.
 //
-// Exit codes: 0 ok, 2 bad input (a file, an argument; the message goes to stderr),
-// 3 the simulation diverged (the log up to the failure is kept), 4 a program the report needs
-// (gnuplot, ffmpeg) is missing, 1 anything else.
+// Exit codes: 0 ok, 2 bad input (a file, an argument, a results folder that --force would
+// overwrite; the message goes to stderr), 3 the simulation diverged or was interrupted (SIGINT,
+// SIGTERM; the log up to there is kept), 4 a program the report needs (gnuplot, ffmpeg) is
+// missing, 1 anything else.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "cli/gait_commands.hpp"
+#include "cli/interrupt.hpp"
 #include "cli/optimize_commands.hpp"
 #include "cli/passive_commands.hpp"
 #include "cli/report_commands.hpp"
@@ -30,6 +32,7 @@
 #include "report/csv.hpp"
 #include "report/external_tool.hpp"
 #include "report/json.hpp"
+#include "report/results_folder.hpp"
 #include "report/run_progress.hpp"
 #include "scenario/runner.hpp"
 #include "scenario/scenario.hpp"
@@ -44,7 +47,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
-constexpr int kExitDiverged = 3;
+constexpr int kExitDiverged = 3;  // or interrupted: the run stopped before its end
 
 // ---------------------------------------------------------------------------------------------
 // run
@@ -53,6 +56,7 @@ struct RunArgs {
   std::string scenario;
   std::string out;
   std::vector<std::string> sets;
+  bool force = false;
   RunReportOptions report;  // figures, animation, report.html (src/cli/report_commands)
 };
 
@@ -110,10 +114,17 @@ int cmd_run(const RunArgs& args) {
   const std::filesystem::path out =
       args.out.empty() ? std::filesystem::path("results") / scenario.name
                        : std::filesystem::path(args.out);
+  check_results_folder(out, {"log.csv", "summary.json"}, args.force);
   RunProgress progress(out / "log.csv.partial", scenario.initial.time_s,
                        scenario.initial.time_s + scenario.options.duration_s,
                        progress_wanted(args.report.quiet));
-  const RunResult run = run_scenario(scenario, out, overrides);
+  RunResult run;
+  std::string signal;
+  {
+    const InterruptFlag interrupt;  // Ctrl-C stops the run at the next sample, the log whole
+    run = run_scenario(scenario, out, overrides, {}, interrupt.flag());
+    signal = interrupt.signal_name();
+  }
   progress.finish(run.sim.completed);
   const SimResult& sim = run.sim;
   const double simulated = sim.end_time_s - scenario.initial.time_s;
@@ -141,8 +152,13 @@ int cmd_run(const RunArgs& args) {
     return report_after_run(scenario.model_path, out, args.report);
   }
   std::fflush(stdout);
-  fmt::print(stderr, "{}: {}\n{} rows kept in {}; {} says completed: false\n", scenario.name,
-             sim.message, run.rows, run.log_path.string(), run.summary_path.string());
+  fmt::print(stderr, "{}: {}{}\n{} rows kept in {}; {} says completed: false\n", scenario.name,
+             sim.message, signal.empty() ? "" : " (" + signal + ")", run.rows,
+             run.log_path.string(), run.summary_path.string());
+  if (sim.interrupted) {  // asked to stop: no report (it takes seconds); it can be made later
+    fmt::print(stderr, "no report; make it with: bipedsim report {}\n", out.string());
+    return kExitDiverged;
+  }
   try {  // the pictures up to the failure help find it; a failed report must not hide exit 3
     report_after_run(scenario.model_path, out, args.report);
   } catch (const std::exception& e) {
@@ -279,8 +295,9 @@ int main_impl(int argc, char** argv) {
   app.set_version_flag("--version", std::string("bipedsim ") + BIPEDSIM_VERSION);
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 ok, 2 bad input (message on stderr), 3 the simulation diverged,\n"
-      "4 a program the report needs (gnuplot, ffmpeg) is missing.\n"
+      "Exit codes: 0 ok, 2 bad input (message on stderr), 3 the simulation diverged or was\n"
+      "interrupted (Ctrl-C; the log up to there is kept), 4 a program the report needs\n"
+      "(gnuplot, ffmpeg) is missing.\n"
       "Run 'bipedsim <command> --help' for the options of a command.");
 
   RunArgs run_args;
@@ -298,6 +315,9 @@ int main_impl(int argc, char** argv) {
                   "--set ground.mode=no_pull --set servos.joints.ankle_r.gains.kp=300")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);  // one KEY=VALUE per --set, so the scenario is never swallowed
+  run->add_flag("--force", run_args.force,
+                "Overwrite the results (log.csv, summary.json) of an earlier run in the output "
+                "folder");
   add_run_report_options(*run, run_args.report, true);
   run->footer(
       "log.csv columns: time_s, every q by coordinate name, every qd as <name>_rate; per servo\n"

@@ -14,6 +14,7 @@
 #include "model/input_error.hpp"
 #include "report/json.hpp"
 #include "report/progress.hpp"
+#include "report/results_folder.hpp"
 
 namespace bipedsim {
 namespace {
@@ -28,6 +29,7 @@ struct OptimizeArgs {
   std::vector<std::string> requires_;
   OptimizeOptions options;
   std::string out;
+  bool force = false;
   bool quiet = false;
 };
 
@@ -62,6 +64,7 @@ int cmd_optimize(const OptimizeArgs& args) {
   const std::filesystem::path work = out / "candidates";  // a gait candidate's files while it runs
   const OptimizeSetup setup =
       prepare_optimize(scenario_file, std::move(sets), std::move(ranges), options, work);
+  check_results_folder(out, {"optimize.csv", "optimize.json"}, args.force);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec)
@@ -212,6 +215,8 @@ void register_optimize_command(CLI::App& app,
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--out,-o", args->out, "Output folder (default: results/<scenario>_optimize)")
       ->type_name("DIR");
+  cmd->add_flag("--force", args->force,
+                "Overwrite the results (optimize.csv, optimize.json) of an earlier run in DIR");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar");
   cmd->footer(
       "optimize.csv: one row a run (evaluation, phase, objective, feasible, shortfall,\n"

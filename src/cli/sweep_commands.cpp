@@ -14,6 +14,7 @@
 #include "model/input_error.hpp"
 #include "report/json.hpp"
 #include "report/progress.hpp"
+#include "report/results_folder.hpp"
 
 namespace bipedsim {
 namespace {
@@ -27,6 +28,7 @@ struct SweepArgs {
   int jobs = 0;                  // 0: the cores, shared among the ranks on this machine
   std::string out;
   bool keep_runs = false;
+  bool force = false;
   bool quiet = false;
 };
 
@@ -49,6 +51,7 @@ int cmd_sweep(const SweepArgs& args) {
                                         : std::filesystem::path(args.out);
   if (args.keep_runs) setup.keep_runs_dir = out / "runs";
   setup.gait_work_dir = out / "gait_work";  // a gait variant's files while it runs
+  check_results_folder(out, {"sweep.csv"}, args.force);  // every rank: all throw or none
   const bool root = ranks.rank() == 0;
   if (root) {
     std::error_code ec;
@@ -153,6 +156,7 @@ void register_sweep_command(CLI::App& app, std::function<void(std::function<int(
       ->type_name("DIR");
   cmd->add_flag("--keep-runs", args->keep_runs,
                 "Keep each variant's log.csv and summary.json in DIR/runs/NNNN/");
+  cmd->add_flag("--force", args->force, "Overwrite the results (sweep.csv) of an earlier sweep in DIR");
   cmd->add_flag("--quiet,-q", args->quiet, "No progress bar");
   cmd->footer(
       "sweep.csv: variant, the varied keys, completed, diverged, fell, end_time_s,\n"

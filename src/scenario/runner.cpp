@@ -85,6 +85,7 @@ Json summary_json(const Scenario& scenario, const RunResult& run,
   summary["notes"] = notes;
   summary["completed"] = sim.completed;
   summary["diverged"] = sim.diverged;
+  summary["interrupted"] = sim.interrupted;
   summary["fell"] = run.fell;
   summary["fall_time_s"] = number_or_null(run.fall_time_s);
   summary["message"] = sim.message;
@@ -204,7 +205,8 @@ std::vector<std::string> log_columns(const RobotSystem& system) {
 }
 
 RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& output_dir,
-                       const std::vector<Override>& overrides, RunFiles files) {
+                       const std::vector<Override>& overrides, RunFiles files,
+                       const std::atomic<bool>* interrupt) {
   const Model& model = *scenario.model;
   const int nq = model.nq();
   RunResult run;
@@ -382,7 +384,7 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
     }
   };
 
-  run.sim = simulate(system, state, scenario.options, sink, on_event);
+  run.sim = simulate(system, state, scenario.options, sink, on_event, interrupt);
   for (int p = 0; p < npoints; ++p) settle(p);
   run.rows = samples;
   if (csv) csv->commit();

@@ -13,8 +13,10 @@
 //                     numbers in shortest round-trip form: parsing gives back the exact doubles.
 //   DIR/summary.json  completed, fell, duration_s, joints, feet, contacts, ... (see RunResult).
 // Both are written under a temporary name (<file>.partial) and renamed when the run ends; a run
-// that diverged keeps its log up to the last finite state and says completed: false. A robot
+// that diverged keeps its log up to the last finite state and says completed: false (one that
+// was interrupted, up to the last sample). A robot
 // that falls is not stopped: the run completes and says fell: true.
+#include <atomic>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -95,8 +97,12 @@ struct RunFiles {
 /// Runs the scenario and writes DIR/log.csv and DIR/summary.json (making DIR if needed), or
 /// only the files `files` asks for (with neither, DIR is not touched and may be empty; rows
 /// then counts the samples that would have been logged). `overrides` are only recorded in the
-/// summary. Throws InputError when DIR cannot be written.
+/// summary. Throws InputError when DIR cannot be written. When `interrupt` becomes true (the
+/// CLI's SIGINT handler) the run stops at the next output sample and both files are written as
+/// for a divergence: the log whole up to there, summary.json with completed: false and
+/// interrupted: true.
 RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& output_dir,
-                       const std::vector<Override>& overrides = {}, RunFiles files = {});
+                       const std::vector<Override>& overrides = {}, RunFiles files = {},
+                       const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace bipedsim

@@ -371,7 +371,8 @@ class FixedStepper {
 }  // namespace
 
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
-                   const LogSink& sink, const EventSink& events) {
+                   const LogSink& sink, const EventSink& events,
+                   const std::atomic<bool>* interrupt) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimResult result;
   result.plan = plan_steps(options);
@@ -406,6 +407,15 @@ SimResult simulate(System& system, SimState& state, const SimOptions& options,
     result.message = fmt::format(
         "diverged at t = {:.6g} s: {}; the log stops at the last finite state, t = {:.6g} s",
         when, what, last_good.time_s);
+  };
+
+  // At an output sample just emitted: stop there if asked to.
+  auto interrupted = [&](const SimState& s) {
+    if (interrupt == nullptr || !interrupt->load(std::memory_order_relaxed)) return false;
+    result.interrupted = true;
+    result.end_time_s = s.time_s;
+    result.message = fmt::format("interrupted at t = {:.6g} s; the log stops there", s.time_s);
+    return true;
   };
 
   EventKeeper keeper(system, result, events);
@@ -475,6 +485,7 @@ SimResult simulate(System& system, SimState& state, const SimOptions& options,
       state.time_s = t_sample;
       emit(state);
       last_emitted = true;
+      if (k < plan.steps && interrupted(state)) return finish();
     }
   } else {
     FixedStepper stepper(system, options, keeper, state);
@@ -494,6 +505,7 @@ SimResult simulate(System& system, SimState& state, const SimOptions& options,
       }
       last_emitted = sample;
       if (last_emitted) emit(state);
+      if (sample && i < plan.steps && interrupted(state)) return finish();
     }
   }
   result.completed = true;

@@ -9,6 +9,7 @@
 // integrating the rest of the step. The output grid stays aligned either way. rosenbrock2 with
 // error control splits a step into substeps (a touchdown's 30 µs transient) and locates events
 // within each substep the same way.
+#include <atomic>
 #include <functional>
 #include <string>
 
@@ -56,6 +57,7 @@ StepPlan plan_steps(const SimOptions& options);
 struct SimResult {
   bool completed = false;  ///< reached the end time
   bool diverged = false;   ///< stopped because the state was no longer finite (or CVODE failed)
+  bool interrupted = false;  ///< stopped at an output sample because `interrupt` was set
   long long steps = 0;     ///< steps taken (fixed step: grid steps; CVODE: its internal steps)
   long long samples = 0;   ///< states handed to the log sink
   long long guard_events = 0;      ///< guard crossings applied
@@ -82,8 +84,11 @@ using EventSink = std::function<void(const GuardEvent&, const SimState&)>;
 
 /// Integrates `system` from `state` (its time_s is the start time) for options.duration_s, in
 /// place. Returns when done or when q, qd or z holds a NaN or infinity: then the message names
-/// the first bad coordinate and the time, and `state` is the last finite state.
+/// the first bad coordinate and the time, and `state` is the last finite state. When
+/// `interrupt` is given and becomes true (a signal handler sets it), the run stops at the next
+/// output sample, after handing it to the sink: the log is whole up to there.
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
-                   const LogSink& sink, const EventSink& events = {});
+                   const LogSink& sink, const EventSink& events = {},
+                   const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace bipedsim
