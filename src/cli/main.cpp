@@ -32,6 +32,7 @@
 #include "report/csv.hpp"
 #include "report/external_tool.hpp"
 #include "report/json.hpp"
+#include "report/report.hpp"
 #include "report/results_folder.hpp"
 #include "report/run_progress.hpp"
 #include "scenario/runner.hpp"
@@ -156,6 +157,7 @@ int cmd_run(const RunArgs& args) {
              sim.message, signal.empty() ? "" : " (" + signal + ")", run.rows,
              run.log_path.string(), run.summary_path.string());
   if (sim.interrupted) {  // asked to stop: no report (it takes seconds); it can be made later
+    save_model_copy(scenario.model_path, out);  // what `bipedsim report DIR` draws the robot from
     fmt::print(stderr, "no report; make it with: bipedsim report {}\n", out.string());
     return kExitDiverged;
   }
