@@ -207,7 +207,7 @@ TEST(Limits, AHundredThousandBodiesAreRefused) {
 TEST(Limits, TenMillionTrajectoryRowsAreRefused) {
   const fs::path dir = temp_dir("rows");
   const fs::path scenario = scenario_with_trajectory(dir);
-  // Ten million rows (~90 MB): refused by the file size limit before it is read.
+  // Ten million rows (~99 MB): refused by the file size limit before it is read.
   write_lines(dir / "trajectory.csv", "time_s,hip_l\n", 10'000'000,
               [](long long i, std::string& out) { out += std::to_string(i) + ",0\n"; });
   const Outcome ten_million =
