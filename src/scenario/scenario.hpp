@@ -76,7 +76,7 @@ struct FallCriteria {
 /// the disk with a log; the defaults are ~100x the paper's longest runs.
 struct RunLimits {
   double max_steps = 1e8;     ///< integrator grid steps, duration / dt (CVODE: output intervals)
-  double max_log_rows = 1e6;  ///< output samples, duration * output rate (~1.5 GB of log.csv)
+  double max_log_rows = 1e6;  ///< output samples, duration * output rate (~1 GB of the biped's log)
 };
 
 struct Scenario {
