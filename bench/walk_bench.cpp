@@ -79,7 +79,7 @@ struct BenchOptions {
 
 std::vector<std::string> default_integrators() {
   return {"cvode:rtol=1e-6", "cvode:rtol=1e-8", "rk4:dt=2e-5", "semi_implicit_euler:dt=1e-5",
-          "rosenbrock2:dt=1e-3,2e-3"};
+          "rosenbrock2:dt=1e-3,2e-3", "rosenbrock2:dt=1e-3,2e-3,5e-3:rtol=3e-2:atol=3e-3"};
 }
 
 void print_usage() {
@@ -279,7 +279,7 @@ struct AngleErrors {
   double pitch_max_rad = kInf;        ///< all samples, the floating-base pitch
   double joint_max_time_s = kNaN;     ///< where the joint error is largest
   double joint_rms_rad = kInf;        ///< rms over all samples and actuated joints
-  bool complete = false;              ///< every sample of the reference was compared
+  bool complete = false;  ///< the run's samples cover the reference's span (gaps of <= 10 ms)
 };
 
 AngleErrors compare_angles(const AngleSamples& run, const AngleSamples& reference,
@@ -289,12 +289,18 @@ AngleErrors compare_angles(const AngleSamples& run, const AngleSamples& referenc
   e.complete = true;
   double sum_sq = 0.0;
   long long terms = 0;
+  // A run on a coarser output grid (a fixed step above 1 ms) is compared at the samples it has,
+  // which must cover the whole run: a gap of more than 10 ms (or a run that stopped) is not.
+  constexpr double kMaxGap_s = 0.010;
+  double last_compared_s = 0.0, last_reference_s = 0.0;
   for (std::size_t k = 0; k < reference.count(); ++k) {
     if (!reference.filled[k]) continue;
+    last_reference_s = reference.time_s(k);
     if (k >= run.count() || !run.filled[k]) {
-      e.complete = false;
+      if (reference.time_s(k) - last_compared_s > kMaxGap_s) e.complete = false;
       continue;
     }
+    last_compared_s = reference.time_s(k);
     for (int c : joints) {
       const double d = std::abs(run.at(k, c) - reference.at(k, c));
       const double diff = std::isnan(d) ? kInf : d;
@@ -310,6 +316,7 @@ AngleErrors compare_angles(const AngleSamples& run, const AngleSamples& referenc
       e.pitch_max_rad = std::max(e.pitch_max_rad, std::isnan(d) ? kInf : d);
     }
   }
+  if (last_reference_s - last_compared_s > kMaxGap_s) e.complete = false;
   e.joint_rms_rad = terms > 0 ? std::sqrt(sum_sq / static_cast<double>(terms)) : kInf;
   if (!e.complete) e.joint_max_rad = e.pitch_max_rad = e.joint_rms_rad = kInf;
   return e;

@@ -571,6 +571,27 @@ TEST(ScenarioModules, SwitchingTheIntegratorFromTheCommandLine) {
   expect_override_error("integrator={type: cvode, dt_s: 1e-4}", "only for the fixed-step");
 }
 
+TEST(ScenarioModules, Rosenbrock2TakesToleranceOnlyWhenAskedFor) {
+  // The file's cvode rtol/atol do not switch rosenbrock2's error control on behind the user's
+  // back when --set changes the type: they are left out, with a note each.
+  const Scenario fixed = load_scenario(kStand, {parse_override("integrator.type=rosenbrock2"),
+                                                parse_override("integrator.dt_s=1e-3")});
+  EXPECT_EQ(fixed.options.integrator, IntegratorKind::rosenbrock2);
+  EXPECT_FALSE(fixed.options.error_control.enabled());
+  ASSERT_EQ(fixed.notes.size(), 2u);
+  EXPECT_NE(fixed.notes[0].find("integrator.rtol"), std::string::npos) << fixed.notes[0];
+  // Tolerances given with it are the error control's.
+  const Scenario controlled = load_scenario(
+      kStand, {parse_override("integrator={type: rosenbrock2, dt_s: 2e-3, rtol: 3e-2, atol: 3e-3}")});
+  EXPECT_DOUBLE_EQ(controlled.options.error_control.rtol, 3e-2);
+  EXPECT_DOUBLE_EQ(controlled.options.error_control.atol, 3e-3);
+  EXPECT_TRUE(controlled.notes.empty());
+  expect_override_error("integrator={type: rosenbrock2, dt_s: 1e-3, atol: 1e-3}", "needs 'rtol'");
+  expect_override_error("integrator={type: rosenbrock2, dt_s: 1e-3, jacobian: analytic}",
+                        "only for cvode");
+  expect_override_error("integrator={type: cvode, jacobian: exact}", "expected analytic or finite_difference");
+}
+
 TEST(ScenarioModules, BadOverridesOfNewKeysNameThem) {
   auto expect_error = [](const std::string& text, const std::string& words) {
     try {

@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 
@@ -449,12 +450,22 @@ void read_integrator(Scenario& s, const Entries& top, const YAML::Node& root, co
                          kind, type_from_set ? "; add --set integrator.dt_s=..." : ""));
     s.options.dt_s = r.positive(dt, "integrator.dt_s");
     if (rosenbrock) {
-      if (const YAML::Node n = find(e, "rtol"); n.IsDefined())
-        s.options.error_control.rtol = r.positive(n, "integrator.rtol");
-      if (const YAML::Node n = find(e, "atol"); n.IsDefined()) {
-        s.options.error_control.atol = r.positive(n, "integrator.atol");
+      // Tolerances written for another integrator (the file's cvode ones, when --set switched
+      // the type) would switch error control on unasked: they are left out, and the run says so.
+      auto own = [&](const char* key) -> std::optional<YAML::Node> {
+        const YAML::Node n = find(e, key);
+        if (!n.IsDefined()) return std::nullopt;
+        if (!type_from_set || r.from_override(std::string("integrator.") + key)) return n;
+        misused(key, "is the file's tolerance for its own integrator (rosenbrock2 takes "
+                     "--set integrator.rtol=... to switch its error control on)");
+        return std::nullopt;
+      };
+      if (const auto n = own("rtol"))
+        s.options.error_control.rtol = r.positive(*n, "integrator.rtol");
+      if (const auto n = own("atol")) {
+        s.options.error_control.atol = r.positive(*n, "integrator.atol");
         if (!s.options.error_control.enabled())
-          r.fail(n, "integrator.atol", "'integrator.atol' needs 'rtol' with rosenbrock2 (rtol "
+          r.fail(*n, "integrator.atol", "'integrator.atol' needs 'rtol' with rosenbrock2 (rtol "
                                        "switches its error control on)");
       }
     }
