@@ -139,12 +139,12 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
     const int k = axis(link.kind);
     const Mat3& ia = data.articulated[i];
     data.u_col[i] = ia.col(k);
-    data.d[i] = ia(k, k);
+    data.d[i] = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
     data.u[i] = tau[i] - data.pa[i][k];
     if (link.parent < 0) continue;
     const Vec3& U = data.u_col[i];
-    const Mat3 ia_reduced = ia - U * U.transpose() / data.d[i];
-    const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] / data.d[i]);
+    const Mat3 ia_reduced = ia - (U * data.d[i]) * U.transpose();
+    const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] * data.d[i]);
     data.articulated[link.parent] += data.to_parent[i].inertia_to_parent(ia_reduced);
     data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
   }
@@ -155,7 +155,7 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
     const int k = axis(link.kind);
     const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
     Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
-    qdd[i] = (data.u[i] - data.u_col[i].dot(a)) / data.d[i];
+    qdd[i] = (data.u[i] - data.u_col[i].dot(a)) * data.d[i];
     a[k] += qdd[i];
     data.acc[i] = a;
   }

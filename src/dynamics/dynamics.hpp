@@ -35,7 +35,7 @@ struct DynamicsData {
   // Scratch of ABA / RNEA / CRBA:
   std::vector<Vec3> bias_acc, acc, force, pa, u_col;
   std::vector<Mat3> articulated;
-  std::vector<double> d, u;
+  std::vector<double> d, u;  ///< ABA: d holds 1 / (Sᵀ Iᴬ S) per link, u the joint's bias
   std::vector<Vec3> f_ext;
 };
 
