@@ -142,10 +142,13 @@ TEST(PaperStand, Rosenbrock2LandsAndStandsAtMillisecondSteps) {
 
 TEST(PaperStand, CvodeWithTheAnalyticJacobianAgreesWithDifferences) {
   // The Newton matrix changes how CVODE converges, not what it converges to: the two runs agree
-  // to the tolerance's order (rtol 1e-8 on states of order 1).
+  // to the tolerance's order (rtol 1e-8 on states of order 1). Not in the number of touchdowns:
+  // a point resting on the paper's ground chatters, and round-off decides how often (18 or 19
+  // here, depending on the build's floating-point code).
   const StandRun analytic = stand(IntegratorKind::cvode, 0.0, GroundMode::paper, {}, true);
   const StandRun differenced = stand(IntegratorKind::cvode, 0.0, GroundMode::paper, {}, false);
-  EXPECT_EQ(analytic.touchdowns, differenced.touchdowns);
+  expect_paper_requirements(analytic, "cvode, analytic Jacobian");
+  expect_paper_requirements(differenced, "cvode, differences");
   EXPECT_LT((analytic.final.q - differenced.final.q).lpNorm<Eigen::Infinity>(), 1e-6);
   std::printf("cvode steps: analytic Jacobian %lld, differences %lld\n", analytic.result.steps,
               differenced.result.steps);
