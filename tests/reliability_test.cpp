@@ -262,20 +262,28 @@ TEST(Limits, ADurationOfABillionSecondsNamesTheLimitAndTheOverride) {
 struct Fault {
   const char* name;
   std::string args;
-  const char* says;  // part of the message: the quantity
+  std::vector<std::string> says;  // part of the message, the quantity: any one of these
 };
+
+void expect_has_one_of(const std::string& text, const std::vector<std::string>& parts) {
+  bool found = false;
+  for (const std::string& part : parts) found = found || text.find(part) != std::string::npos;
+  EXPECT_TRUE(found) << "expected one of '" << parts.front() << "'... in:\n" << text;
+}
 
 TEST(Faults, EachStopsWithExit3NamingTheQuantityAndKeepsTheLog) {
   const std::vector<Fault> faults{
       // Gains 1e4 times the paper's with RK4: the servos' own stiffness is unstable.
       {"gains", shell_arg(kStand) + " --set 'integrator={type: rk4, dt_s: 1e-4}' --set "
                                  "servos.gains.kp=2.41e6 --set servos.gains.kd=1.1e6",
-       "coordinate 'x_hip' = "},
-      // The paper's ground with a 5 ms RK4 step (it needs <= 2e-5 s): a toe sinks metres.
+       {"coordinate 'x_hip' = "}},
+      // The paper's ground with a 5 ms RK4 step (it needs <= 2e-5 s): a toe sinks metres and the
+      // energy runs away; which check trips first at the same sample depends on the build's
+      // floating-point code (the release tree: the depth; the sanitized one: the energy).
       {"dt", shell_arg(kStand) + " --set 'integrator={type: rk4, dt_s: 5e-3}'",
-       "below the ground (limit 0.1 m)"},
+       {"below the ground (limit 0.1 m)", "exceeds the limit 1e+06 J (runaway)"}},
       // Gravity of 1e300 m/s^2: the model's accelerations overflow to infinity, then NaN.
-      {"nan", shell_arg(kPendulum) + " --set gravity_mps2=1e300", "coordinate 'hinge_1' = "},
+      {"nan", shell_arg(kPendulum) + " --set gravity_mps2=1e300", {"coordinate 'hinge_1' = "}},
   };
   for (const Fault& f : faults) {
     SCOPED_TRACE(f.name);
@@ -284,10 +292,10 @@ TEST(Faults, EachStopsWithExit3NamingTheQuantityAndKeepsTheLog) {
                           "run " + f.args + " --no-report --set duration_s=0.5 -o " + shell_arg(out));
     EXPECT_EQ(o.exit_code, 3) << o.out << o.err;
     expect_has(o.err, "diverged at t = ");  // "... <time> s: (step N) <what>"
-    expect_has(o.err, f.says);
+    expect_has_one_of(o.err, f.says);
     expect_has(o.err, "completed: false");
     const nlohmann::json j = expect_stopped_run(out, 0.5, true);
-    expect_has(j.at("message").get<std::string>(), f.says);
+    expect_has_one_of(j.at("message").get<std::string>(), f.says);
   }
 }
 
