@@ -5,37 +5,14 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <functional>
 #include <memory>
-#include <new>
 
+#include "allocation_counter.hpp"
 #include "model/model.hpp"
 #include "scenario/robot_system.hpp"
 #include "sim/simulate.hpp"
 
-// Every allocation of this test program is counted, so that a test can see whether a piece of
-// code allocates (the array and sized forms all end here or in operator delete below).
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC sees operator new's malloc and warns about the free below; they are a matched pair.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace bipedsim {
 namespace {
@@ -181,12 +158,6 @@ TEST(StiffJacobian, MatchesDifferencesOfTheRobotsForces) {
               relative(analytic.tau_z, dz), relative(analytic.zdot_q, zq));
 }
 
-long allocations_of(const std::function<void()>& f) {
-  const long before = g_allocations.load();
-  f();
-  return g_allocations.load() - before;
-}
-
 TEST(StepLoop, AllocatesNothingWhateverTheDuration) {
   // simulate() allocates its scratch once (states, the integrator, CVODE's memory). Then a run
   // 5x longer, through the same drop, touchdowns, chatter and standing, allocates no more: the
@@ -214,7 +185,8 @@ TEST(StepLoop, AllocatesNothingWhateverTheDuration) {
       long samples = 0;
       const LogSink sink = [&](const SimState&) { ++samples; };
       SimResult result;
-      const long allocated = allocations_of([&] { result = simulate(*b.system, b.state, o, sink); });
+      const long allocated =
+          testing::allocations_of([&] { result = simulate(*b.system, b.state, o, sink); });
       EXPECT_TRUE(result.completed) << result.message;
       EXPECT_GT(result.guard_events, 5);
       return allocated;

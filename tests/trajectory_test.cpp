@@ -5,35 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "model/model.hpp"
 
-// Counts heap allocations, to show that sampling allocates nothing (it runs in the step loop).
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-// The replacements pair malloc with free; GCC 12 wrongly flags that once it inlines them.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace bipedsim {
 namespace {
@@ -335,15 +319,16 @@ TEST(Trajectory, SamplingAllocatesNothing) {
   const Trajectory spline = one_column(t, y, Interpolation::cubic_spline);
   std::vector<TrajectorySample> out(1);
   double sum = 0.0;
-  const long before = g_allocations.load();
-  for (int k = 0; k < 1000; ++k) {
-    const double time = -1.0 + 0.012 * k;
-    sum += linear.sample(0, time).angle_rad + spline.sample(0, time).rate_radps;
-    sum += spline.acceleration(0, time);
-    spline.sample_all(time, out);
-    sum += out[0].angle_rad;
-  }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  const long allocated = testing::allocations_of([&] {
+    for (int k = 0; k < 1000; ++k) {
+      const double time = -1.0 + 0.012 * k;
+      sum += linear.sample(0, time).angle_rad + spline.sample(0, time).rate_radps;
+      sum += spline.acceleration(0, time);
+      spline.sample_all(time, out);
+      sum += out[0].angle_rad;
+    }
+  });
+  EXPECT_EQ(allocated, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

@@ -125,26 +125,15 @@ constexpr double kRos2Gamma = 0.29289321881345247560;
 void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   // Locating an event and retrying a rejected substep step again from the same state: its
   // linearisation is the one already made.
-  if (linearised_at_.q.size() == state.q.size() && state.time_s == linearised_at_.time_s &&
-      state.q == linearised_at_.q && state.qd == linearised_at_.qd &&
-      state.z == linearised_at_.z && state.mode == linearised_at_.mode)
-    return;
-  linearised_at_.time_s = state.time_s;
-  linearised_at_.q = state.q;
-  linearised_at_.qd = state.qd;
-  linearised_at_.z = state.z;
-  linearised_at_.mode = state.mode;
+  if (same_state(state, linearised_at_)) return;
+  copy_state(state, linearised_at_);
   if (system.stiff_jacobian(state.time_s, state, jacobian_)) return;
   // No analytic Jacobian: difference derivatives(), with M = I so that "τ" is qdd itself.
   // The ż columns of z are left out as the contract of StiffJacobian says.
   const int nq = static_cast<int>(state.q.size()), nz = static_cast<int>(state.z.size());
   jacobian_.mass.setIdentity();
   system.derivatives(state.time_s, state, a1_, zd1_);
-  stage_.time_s = state.time_s;
-  stage_.q = state.q;
-  stage_.qd = state.qd;
-  stage_.z = state.z;
-  stage_.mode = state.mode;
+  copy_state(state, stage_);
   auto column = [&](double& x, MatX& dtau, MatX* dzdot, int col) {
     const double saved = x;
     const double delta = 1e-7 * std::max(1.0, std::abs(saved));

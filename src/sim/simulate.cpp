@@ -78,17 +78,28 @@ constexpr double kLocateResidual = 1e-10;
 // The shortest substep the error control takes; one this short is taken whatever its error.
 constexpr double kMinSubstep_s = 1e-9;
 
-bool same_state(const SimState& a, const SimState& b) {
-  return a.time_s == b.time_s && a.q == b.q && a.qd == b.qd && a.z == b.z && a.mode == b.mode;
-}
-
-void copy_state(const SimState& from, SimState& to) {
-  to.time_s = from.time_s;
-  to.q = from.q;
-  to.qd = from.qd;
-  to.z = from.z;
-  to.mode = from.mode;
-}
+// Illinois regula falsi over a bracket (a, b] of a function w with w(a) <= 0 < w(b): the secant
+// point, and the update that halves the value kept at an end that stays twice running.
+struct IllinoisBracket {
+  double a, wa, b, wb;
+  int side = 0;
+  /// The secant's zero, or the middle when it falls outside (a, b).
+  double next() const { return inside((a * wb - b * wa) / (wb - wa)); }
+  double inside(double t) const { return t > a && t < b ? t : 0.5 * (a + b); }
+  void update(double t, double w) {
+    if (w > 0.0) {
+      b = t;
+      wb = w;
+      if (side == +1) wa *= 0.5;
+      side = +1;
+    } else {
+      a = t;
+      wa = w;
+      if (side == -1) wb *= 0.5;
+      side = -1;
+    }
+  }
+};
 
 /// The hybrid machinery shared by both integrator families: guard values, applying events,
 /// and the guards that are already past their crossing.
@@ -291,32 +302,25 @@ class FixedStepper {
       s.time_s = start_.time_s + t;
       return d * keeper_.values(s)[guard] - kGuardTolerance;
     };
-    double a = 0.0;
-    double wa = d * g0_[guard] - kGuardTolerance - kAim;  // w = u - kAim: < 0 at a, > 0 at b
+    const double wa = d * g0_[guard] - kGuardTolerance - kAim;  // w = u - kAim: < 0 at a, > 0 at b
     double u = excess_at(b, state);
     if (u <= kLocateResidual) return b;
-    double wb = u - kAim;
+    IllinoisBracket bracket{0.0, wa, b, u - kAim};
     const double first_guess = interpolated_crossing(guard, d, b, state, wa + kAim, u);
-    int side = 0;
-    for (int iter = 0; iter < 100 && b - a > 1e-12 * std::max(b, 1e-9); ++iter) {
-      double t = iter == 0 ? first_guess : (a * wb - b * wa) / (wb - wa);
-      if (!(t > a && t < b)) t = 0.5 * (a + b);
+    for (int iter = 0; iter < 100 && bracket.b - bracket.a > 1e-12 * std::max(bracket.b, 1e-9);
+         ++iter) {
+      const double t = iter == 0 ? bracket.inside(first_guess) : bracket.next();
       u = excess_at(t, trial_);
       if (u > 0.0) {  // past the crossing: the new b, and done when within the band
-        b = t;
         copy_state(trial_, state);
-        if (u <= kLocateResidual) break;
-        wb = u - kAim;
-        if (side == +1) wa *= 0.5;
-        side = +1;
-      } else {
-        a = t;
-        wa = u - kAim;
-        if (side == -1) wb *= 0.5;
-        side = -1;
+        if (u <= kLocateResidual) {
+          bracket.b = t;
+          break;
+        }
       }
+      bracket.update(t, u - kAim);
     }
-    return b;
+    return bracket.b;
   }
 
   // Where the guard crosses along the cubic Hermite curve of q through start_ (t = 0) and
@@ -325,33 +329,22 @@ class FixedStepper {
   // the motion is smooth, so the curve is within O(b⁴) of the integrator's path.
   double interpolated_crossing(int guard, int d, double b, const SimState& end, double ua,
                                double ub) {
+    IllinoisBracket bracket{0.0, ua, b, ub};
     auto excess_on_curve = [&](double t) {
-      const double s = t / b, s2 = s * s, s3 = s2 * s;
+      const double span = bracket.b;
+      const double s = t / span, s2 = s * s, s3 = s2 * s;
       const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                    h11 = s3 - s2;
-      curve_.q = h00 * start_.q + (h10 * b) * start_.qd + h01 * end.q + (h11 * b) * end.qd;
+      curve_.q = h00 * start_.q + (h10 * span) * start_.qd + h01 * end.q + (h11 * span) * end.qd;
       return d * keeper_.values(curve_)[guard] - kGuardTolerance;
     };
-    double a = 0.0;
-    int side = 0;
-    for (int iter = 0; iter < 60 && b - a > 1e-14 * b; ++iter) {
-      double t = (a * ub - b * ua) / (ub - ua);
-      if (!(t > a && t < b)) t = 0.5 * (a + b);
+    for (int iter = 0; iter < 60 && bracket.b - bracket.a > 1e-14 * bracket.b; ++iter) {
+      const double t = bracket.next();
       const double u = excess_on_curve(t);
-      if (u > 0.0) {
-        b = t;
-        ub = u;
-        if (side == +1) ua *= 0.5;
-        side = +1;
-      } else {
-        a = t;
-        ua = u;
-        if (side == -1) ub *= 0.5;
-        side = -1;
-      }
+      bracket.update(t, u);
       if (std::abs(u) < 1e-16) break;
     }
-    return b;
+    return bracket.b;
   }
 
   System& system_;

@@ -23,4 +23,19 @@ struct SimState {
       : q(VecX::Zero(nq)), qd(VecX::Zero(nq)), z(VecX::Zero(nz)), mode(nmode, 0) {}
 };
 
+/// Whether two states are the same in every part (sizes included).
+inline bool same_state(const SimState& a, const SimState& b) {
+  return a.time_s == b.time_s && a.q.size() == b.q.size() && a.qd.size() == b.qd.size() &&
+         a.z.size() == b.z.size() && a.q == b.q && a.qd == b.qd && a.z == b.z && a.mode == b.mode;
+}
+
+/// Copies every part of `from` into `to`; no allocation once `to` has the sizes.
+inline void copy_state(const SimState& from, SimState& to) {
+  to.time_s = from.time_s;
+  to.q = from.q;
+  to.qd = from.qd;
+  to.z = from.z;
+  to.mode = from.mode;
+}
+
 }  // namespace bipedsim
