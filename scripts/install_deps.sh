@@ -8,6 +8,9 @@ packages=(
   libcairo2-dev ffmpeg chromium fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev libqhull-dev
   libopenmpi-dev openmpi-bin
+  clang libclang-rt-14-dev libomp-14-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  liburdfdom-dev
 )
 missing=()
 for p in "${packages[@]}"; do
