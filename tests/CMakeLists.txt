@@ -13,3 +13,5 @@ foreach(test_source ${TEST_SOURCES})
   add_dependencies(${test_name} bipedsim)
   gtest_discover_tests(${test_name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/guide.cmake)  # docs/guide.md's commands (tests/guide_test.py)
