@@ -9,7 +9,9 @@ The guide's conventions (written at the top of docs/guide.md, for its editors):
   writes; it is written to NAME in a fresh folder, where every command runs.
 * a fenced ```console block: lines `$ COMMAND` (continued by a trailing backslash) are run in
   order by /bin/sh in that folder, `bipedsim` being the binary under test; any exit code but 0
-  fails. The other lines of the block are what the guide says the student sees: each must match
+  fails, unless the command ends with a comment `# exits with N` (an error the guide shows on
+  purpose), when exactly N is wanted. The other lines of the block are what the guide says the
+  student sees: each must match
   a line of the command's output (stdout and stderr), in order, lines in between skipped.
   Text must be equal (blanks collapsed), numbers equal within 2 % (`--tolerance`), and `…`
   stands for any text (a wall time, a path).
@@ -42,6 +44,7 @@ NUMBER_RE = re.compile(NUMBER)
 FILE_MARK = re.compile(r"^<!--\s*file:\s*(\S+)\s*-->\s*$")
 EXPECT_MARK = re.compile(r"^<!--\s*expect:\s*(.*?)\s*-->\s*$")
 FENCE = re.compile(r"^(```+|~~~+)\s*([\w+-]*)")
+EXIT_COMMENT = re.compile(r"#\s*exits with (\d+)\s*$")
 
 
 class GuideError(Exception):
@@ -297,9 +300,12 @@ def main():
                 output = done.stdout.decode("utf-8", "replace")
                 print(f"[{time.monotonic() - t0:6.2f} s] guide.md:{line}: $ {command}", flush=True)
                 commands_run += 1
-                if done.returncode != 0:
+                wanted = EXIT_COMMENT.search(command)
+                wanted_code = int(wanted.group(1)) if wanted else 0
+                if done.returncode != wanted_code:
                     print(output)
-                    print(f"FAIL guide.md:{line}: exit code {done.returncode}: $ {command}")
+                    print(f"FAIL guide.md:{line}: exit code {done.returncode}, the guide wants "
+                          f"{wanted_code}: $ {command}")
                     return 1
                 for problem in match_output(output, expected, args.tolerance):
                     problems.append(f"guide.md:{line}: $ {command}\n  {problem}")
