@@ -304,6 +304,8 @@ def main():
                 wanted_code = int(wanted.group(1)) if wanted else 0
                 if done.returncode != wanted_code:
                     print(output)
+                    for problem in problems:  # what went wrong before, too
+                        print("FAIL " + problem)
                     print(f"FAIL guide.md:{line}: exit code {done.returncode}, the guide wants "
                           f"{wanted_code}: $ {command}")
                     return 1
