@@ -75,3 +75,10 @@ endif()
 if(BIPEDSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The Python module (src/python, docs/python.md). Off in the sanitized tree: an extension built
+# with ASan cannot load into an interpreter that was not.
+option(BIPEDSIM_PYTHON "Build the Python module bipedsim (pybind11)" ON)
+if(BIPEDSIM_PYTHON)
+  add_subdirectory(src/python)
+endif()

@@ -1,0 +1,209 @@
+// bipedsim.run and bipedsim.load_scenario: a scenario run as `bipedsim run` makes it, its log
+// and summary handed back as NumPy arrays and a dict.
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <optional>
+#include <string>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "python/bindings.hpp"
+#include "python/convert.hpp"
+#include "report/csv.hpp"
+#include "report/json.hpp"
+#include "report/results_folder.hpp"
+#include "scenario/runner.hpp"
+
+namespace bipedsim::python {
+namespace {
+
+/// What run() returns.
+struct RunOutput {
+  std::string scenario;
+  std::vector<std::string> columns;
+  py::dict log;      ///< column name -> 1-D float64 array
+  py::dict summary;  ///< summary.json as a dict
+  py::object out;    ///< the results folder, or None when it was a temporary one
+};
+
+/// A folder of its own under the system's temporary folder, removed with everything in it.
+/// Why: the runner streams its log to a file (memory does not grow with the run); without
+/// out= the files are read back and not kept.
+class TemporaryFolder {
+ public:
+  TemporaryFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "bipedsim-run-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr)
+      throw InputError(SourceLocation{pattern, 0, 0},
+                       "cannot make a temporary folder for the run: " +
+                           std::generic_category().message(errno));
+    path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+Json read_json_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(SourceLocation{path.string(), 0, 0}, "cannot read the run's summary");
+  return Json::parse(in);
+}
+
+// Runs on a second thread while this one, holding the GIL between waits, watches for Ctrl-C:
+// Python's SIGINT handler only sets a flag that PyErr_CheckSignals reads. On KeyboardInterrupt
+// the run stops at its next sample as `bipedsim run` does on SIGINT (files kept in out=), then
+// the exception propagates.
+RunResult run_watching_signals(const Scenario& scenario, const std::filesystem::path& dir,
+                               const std::vector<Override>& overrides) {
+  std::atomic<bool> interrupt{false};
+  auto running = std::async(std::launch::async, [&] {
+    return run_scenario(scenario, dir, overrides, {}, &interrupt);
+  });
+  while (true) {
+    {
+      py::gil_scoped_release release;
+      if (running.wait_for(std::chrono::milliseconds(50)) == std::future_status::ready) break;
+    }
+    if (PyErr_CheckSignals() != 0) {
+      interrupt = true;
+      {
+        py::gil_scoped_release release;
+        running.wait();
+      }
+      throw py::error_already_set();
+    }
+  }
+  return running.get();
+}
+
+RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool force) {
+  const Scenario& scenario = *handle.scenario;
+  std::optional<TemporaryFolder> temporary;
+  std::filesystem::path dir;
+  if (out.is_none()) {
+    temporary.emplace();
+    dir = temporary->path();
+  } else {
+    dir = path_text(out);
+    check_results_folder(dir, {"log.csv", "summary.json"}, force);
+  }
+  const RunResult result = run_watching_signals(scenario, dir, handle.overrides);
+  const CsvTable log = read_csv_table(result.log_path);
+  const Json summary = read_json_file(result.summary_path);
+  RunOutput output;
+  output.scenario = scenario.name;
+  output.columns = log.columns;
+  output.log = columns_to_dict(log.columns, log.values);
+  output.summary = to_python(summary);
+  output.out = out.is_none() ? py::object(py::none()) : py::object(py::str(dir.string()));
+  return output;
+}
+
+ScenarioHandle load(const py::object& path, const py::object& set) {
+  ScenarioHandle handle;
+  handle.overrides = overrides_from(set);
+  handle.scenario = std::make_shared<const Scenario>(load_scenario(path_text(path), handle.overrides));
+  return handle;
+}
+
+std::vector<std::string> override_texts(const std::vector<Override>& overrides) {
+  std::vector<std::string> texts;
+  for (const Override& o : overrides) texts.push_back(o.key + "=" + o.value);
+  return texts;
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  py::class_<ScenarioHandle>(m, "Scenario",
+                             "A scenario file read and checked, its overrides applied "
+                             "(bipedsim.load_scenario).")
+      .def_property_readonly("name", [](const ScenarioHandle& h) { return h.scenario->name; })
+      .def_property_readonly("description",
+                             [](const ScenarioHandle& h) { return h.scenario->description; })
+      .def_property_readonly("file", [](const ScenarioHandle& h) { return h.scenario->file.string(); })
+      .def_property_readonly("model_file",
+                             [](const ScenarioHandle& h) { return h.scenario->model_path.string(); })
+      .def_property_readonly("model", [](const ScenarioHandle& h) { return ModelHandle{h.scenario->model}; },
+                             "The scenario's model (with its gravity override).")
+      .def_property_readonly("duration_s",
+                             [](const ScenarioHandle& h) { return h.scenario->options.duration_s; })
+      .def_property_readonly("integrator", [](const ScenarioHandle& h) {
+        return std::string(to_string(h.scenario->options.integrator));
+      })
+      .def_property_readonly("initial_q",
+                             [](const ScenarioHandle& h) { return to_array(h.scenario->initial.q); },
+                             "q at time 0, in the model's coordinate order.")
+      .def_property_readonly("initial_qd",
+                             [](const ScenarioHandle& h) { return to_array(h.scenario->initial.qd); })
+      .def_property_readonly("notes", [](const ScenarioHandle& h) { return h.scenario->notes; },
+                             "What the reader left out or adjusted (the CLI prints them as note:).")
+      .def_property_readonly("overrides",
+                             [](const ScenarioHandle& h) { return override_texts(h.overrides); },
+                             "The overrides as 'key=value' texts, as --set would give them.")
+      .def("__repr__", [](const ScenarioHandle& h) {
+        return fmt::format("<bipedsim.Scenario {} ({}, {} s{})>", h.scenario->name,
+                           h.scenario->file.string(), h.scenario->options.duration_s,
+                           h.overrides.empty() ? "" : fmt::format(", {} overrides", h.overrides.size()));
+      });
+
+  py::class_<RunOutput>(m, "RunResult",
+                        "What bipedsim.run returns: the log as a dict of NumPy arrays (log.csv's "
+                        "columns), the summary as a dict (summary.json).")
+      .def_readonly("scenario", &RunOutput::scenario)
+      .def_readonly("columns", &RunOutput::columns, "The log's column names, in order.")
+      .def_readonly("log", &RunOutput::log, "Column name -> 1-D float64 array, one value a sample.")
+      .def_readonly("summary", &RunOutput::summary,
+                    "summary.json as a dict: completed, diverged, fell, joints, feet, walk, ...")
+      .def_readonly("out", &RunOutput::out, "The results folder given as out=, else None.")
+      .def("__repr__", [](const RunOutput& r) {
+        const bool completed = r.summary.contains("completed") && r.summary["completed"].cast<bool>();
+        const std::size_t rows = r.columns.empty() ? 0 : py::len(r.log[py::str(r.columns.front())]);
+        return fmt::format("<bipedsim.RunResult {}: {}, {} rows, {} columns>", r.scenario,
+                           completed ? "completed" : "not completed", rows, r.columns.size());
+      });
+
+  m.def("load_scenario", &load, py::arg("path"), py::arg("set") = py::none(),
+        "Reads a scenario file (YAML), its model and trajectory, with overrides applied as "
+        "`bipedsim run --set key=value` applies them: set={'duration_s': 0.5, "
+        "'integrator.type': 'rk4'} (values: str as YAML text, numbers, bools, lists, dicts) or "
+        "a list of 'key=value' strings. Raises bipedsim.InputError (a ValueError) with the "
+        "library's message for a bad file, key or value.");
+
+  m.def(
+      "run",
+      [](const py::object& scenario, const py::object& set, const py::object& out, bool force) {
+        if (py::isinstance<ScenarioHandle>(scenario)) {
+          if (!set.is_none())
+            throw py::value_error(
+                "run(): give set= to load_scenario, or give run() the scenario's path");
+          return run_loaded(scenario.cast<const ScenarioHandle&>(), out, force);
+        }
+        return run_loaded(load(scenario, set), out, force);
+      },
+      py::arg("scenario"), py::arg("set") = py::none(), py::arg("out") = py::none(),
+      py::arg("force") = false,
+      "Runs a scenario (a path, or a Scenario from load_scenario) as `bipedsim run` does, "
+      "without the report. Returns a RunResult: .log (dict of NumPy arrays, log.csv's "
+      "columns), .summary (dict, summary.json). out=DIR keeps log.csv and summary.json there "
+      "(force=True overwrites an earlier run's); without it they go to a temporary folder that "
+      "is removed. A run that diverges is no exception: summary['completed'] is False and the "
+      "log holds the samples up to the fault. Ctrl-C stops the run and raises "
+      "KeyboardInterrupt.");
+}
+
+}  // namespace bipedsim::python
