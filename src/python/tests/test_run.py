@@ -5,7 +5,11 @@ import glob
 import json
 import math
 import os
+import signal
+import subprocess
+import sys
 import tempfile
+import time
 
 import numpy as np
 import pytest
@@ -185,3 +189,36 @@ def test_a_diverged_run_returns_its_log_up_to_the_fault():
     model = bipedsim.load_model(PAPER_STAND.parent.parent / "models" / "paper_biped.yaml")
     for name in model.coordinate_names:
         assert np.isfinite(r.log[name]).all() and np.isfinite(r.log[name + "_rate"]).all(), name
+
+
+INTERRUPTED_RUN = """
+import signal, sys
+import bipedsim
+# Python's Ctrl-C handler, even where the test runner started us with SIGINT ignored.
+signal.signal(signal.SIGINT, signal.default_int_handler)
+try:
+    bipedsim.run(sys.argv[1], out=sys.argv[2])
+except KeyboardInterrupt:
+    print("KeyboardInterrupt")
+"""
+
+
+def test_ctrl_c_stops_the_run_and_raises_keyboard_interrupt(tmp_path):
+    walk = PAPER_STAND.parent / "paper_walk.yaml"  # seconds of work: time to interrupt it
+    out = tmp_path / "walk"
+    child = subprocess.Popen([sys.executable, "-c", INTERRUPTED_RUN, str(walk), str(out)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out / "log.csv.partial").exists() and child.poll() is None:
+        assert time.monotonic() < deadline
+        time.sleep(0.01)
+    child.send_signal(signal.SIGINT)
+    stdout, stderr = child.communicate(timeout=60)
+    assert child.returncode == 0, stderr
+    assert stdout.strip() == "KeyboardInterrupt"
+    # The files as `bipedsim run` leaves them on SIGINT: the log whole up to the stop.
+    with open(out / "summary.json") as f:
+        summary = json.load(f)
+    assert summary["interrupted"] is True and summary["completed"] is False
+    header, rows = read_log_csv(out / "log.csv")
+    assert len(rows) == summary["rows"] < 7621
