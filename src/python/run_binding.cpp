@@ -38,7 +38,13 @@ struct RunOutput {
 class TemporaryFolder {
  public:
   TemporaryFolder() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "bipedsim-run-XXXXXX").string();
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::temp_directory_path(ec);
+    if (ec)
+      throw InputError(SourceLocation{"TMPDIR", 0, 0},
+                       "cannot find the temporary folder for the run (" + ec.message() +
+                           "); set TMPDIR to a folder, or give run() out=");
+    std::string pattern = (base / "bipedsim-run-XXXXXX").string();
     if (mkdtemp(pattern.data()) == nullptr)
       throw InputError(SourceLocation{pattern, 0, 0},
                        "cannot make a temporary folder for the run: " +

@@ -1,14 +1,12 @@
 """bipedsim.run: the same run as `bipedsim run`, its log as NumPy arrays and its summary as a
 dict; overrides through the same path as --set; input errors as exceptions, a diverged run as
 completed False."""
-import glob
 import json
 import math
 import os
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 
 import numpy as np
@@ -132,11 +130,16 @@ def test_out_keeps_the_files_and_refuses_to_overwrite(tmp_path):
     assert again.summary["rows"] == 51
 
 
-def test_without_out_nothing_is_left_behind():
-    pattern = os.path.join(tempfile.gettempdir(), "bipedsim-run-*")
-    before = set(glob.glob(pattern))
-    bipedsim.run(PAPER_STAND, set={"duration_s": 0.01})
-    assert set(glob.glob(pattern)) == before
+def test_without_out_nothing_is_left_behind(tmp_path, monkeypatch):
+    # The temporary folder is made under $TMPDIR: here an empty folder of this test's own (other
+    # tests may run at the same time and have theirs under /tmp).
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    r = bipedsim.run(PAPER_STAND, set={"duration_s": 0.01})
+    assert r.summary["rows"] == 6
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setenv("TMPDIR", str(tmp_path / "missing"))
+    with pytest.raises(bipedsim.InputError, match="temporary folder"):
+        bipedsim.run(PAPER_STAND, set={"duration_s": 0.01})
 
 
 def test_a_scenario_loads_once_and_runs():
