@@ -2,7 +2,8 @@
 
 Notebook-style: each "# %%" starts a cell (VS Code, Spyder, Jupyter's jupytext read them); run
 the whole file with
-    PYTHONPATH=build/src/python /usr/bin/python3 examples/python/paper_walk_ankle_torque.py [OUT.png]
+    PYTHONPATH=build/src/python /usr/bin/python3 \
+        examples/python/paper_walk_ankle_torque.py [OUT.png]
 It writes OUT.png (default: paper_walk_ankle_torque.png in the working folder).
 """
 # %% Imports. The Agg backend draws to files (no display needed).

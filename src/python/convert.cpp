@@ -72,8 +72,8 @@ VecX to_vector(const py::handle& array, const char* what, Eigen::Index size,
     for (py::ssize_t d = 0; d < a.ndim(); ++d)
       shape += fmt::format("{}{}", d ? ", " : "", a.shape(d));
     if (a.ndim() == 1) shape += ",";
-    throw py::value_error(fmt::format("{} has shape ({}); expected ({},): {}", what, shape, size,
-                                      meaning));
+    throw py::value_error(
+        fmt::format("{} has shape ({}); expected ({},): {}", what, shape, size, meaning));
   }
   return Eigen::Map<const VecX>(a.data(), size);
 }
@@ -119,12 +119,14 @@ std::vector<Override> overrides_from(const py::handle& set) {
     for (auto [key, value] : py::reinterpret_borrow<py::dict>(set)) {
       if (!py::isinstance<py::str>(key))
         throw py::type_error("set= keys are dotted scenario paths (str), e.g. 'duration_s'");
-      overrides.push_back(parse_override(key.cast<std::string>() + "=" + override_value_text(value)));
+      overrides.push_back(
+          parse_override(key.cast<std::string>() + "=" + override_value_text(value)));
     }
     return overrides;
   }
   if (py::isinstance<py::str>(set))
-    throw py::type_error("set= is a dict {key: value} or a list of 'key=value' strings, not one str");
+    throw py::type_error(
+        "set= is a dict {key: value} or a list of 'key=value' strings, not one str");
   for (const py::handle item : set) {
     if (!py::isinstance<py::str>(item))
       throw py::type_error("set= as a list holds 'key=value' strings");
@@ -220,8 +222,8 @@ void Keywords::finish() {
   for (auto [key, value] : remaining_)
     unknown += (unknown.empty() ? "" : ", ") + std::string(py::str(key));
   for (const auto& n : accepted_) accepted += (accepted.empty() ? "" : ", ") + n;
-  throw py::type_error(fmt::format("{}: unknown keyword {}; accepted: {}", function_, unknown,
-                                   accepted));
+  throw py::type_error(
+      fmt::format("{}: unknown keyword {}; accepted: {}", function_, unknown, accepted));
 }
 
 }  // namespace bipedsim::python

@@ -77,17 +77,21 @@ void bind_dynamics(py::module_& m) {
                           "A model file read, checked and compiled (bipedsim.load_model, or "
                           "Scenario.model). q and qd follow coordinate_names.")
       .def_property_readonly("name", [](const ModelHandle& h) { return h.model->name(); })
-      .def_property_readonly("nq", [](const ModelHandle& h) { return h.model->nq(); },
-                             "Number of coordinates (the size of q, qd, qdd and tau).")
+      .def_property_readonly(
+          "nq", [](const ModelHandle& h) { return h.model->nq(); },
+          "Number of coordinates (the size of q, qd, qdd and tau).")
       .def_property_readonly("coordinate_names",
                              [](const ModelHandle& h) { return h.model->coordinate_names(); })
       .def_property_readonly("actuated_joint_names",
                              [](const ModelHandle& h) { return h.model->actuated_joint_names(); })
       .def_property_readonly(
-          "actuated_coordinates", [](const ModelHandle& h) { return h.model->actuated_coordinates(); },
+          "actuated_coordinates",
+          [](const ModelHandle& h) { return h.model->actuated_coordinates(); },
           "Index in q of each actuated joint's coordinate, in actuated_joint_names order.")
-      .def_property_readonly("total_mass_kg", [](const ModelHandle& h) { return h.model->total_mass_kg(); })
-      .def_property_readonly("gravity_mps2", [](const ModelHandle& h) { return h.model->gravity_mps2(); })
+      .def_property_readonly("total_mass_kg",
+                             [](const ModelHandle& h) { return h.model->total_mass_kg(); })
+      .def_property_readonly("gravity_mps2",
+                             [](const ModelHandle& h) { return h.model->gravity_mps2(); })
       .def("__repr__", [](const ModelHandle& h) {
         return fmt::format("<bipedsim.Model {}: {} coordinates, {} actuated joints, {} kg>",
                            h.model->name(), h.model->nq(), h.model->actuated_coordinates().size(),
@@ -111,8 +115,7 @@ void bind_dynamics(py::module_& m) {
         "qdd from M(q) qdd + h(q, qd) = tau (articulated-body algorithm); tau has one "
         "generalized force per coordinate.");
   m.def("inverse_dynamics", &inverse_of, py::arg("model"), py::arg("q"), py::arg("qd"),
-        py::arg("qdd"),
-        "tau = M(q) qdd + h(q, qd), an (nq,) array (recursive Newton-Euler).");
+        py::arg("qdd"), "tau = M(q) qdd + h(q, qd), an (nq,) array (recursive Newton-Euler).");
 }
 
 }  // namespace bipedsim::python

@@ -46,9 +46,9 @@ class TemporaryFolder {
                            "); set TMPDIR to a folder, or give run() out=");
     std::string pattern = (base / "bipedsim-run-XXXXXX").string();
     if (mkdtemp(pattern.data()) == nullptr)
-      throw InputError(SourceLocation{pattern, 0, 0},
-                       "cannot make a temporary folder for the run: " +
-                           std::generic_category().message(errno));
+      throw InputError(
+          SourceLocation{pattern, 0, 0},
+          "cannot make a temporary folder for the run: " + std::generic_category().message(errno));
     path_ = pattern;
   }
   ~TemporaryFolder() {
@@ -76,9 +76,8 @@ Json read_json_file(const std::filesystem::path& path) {
 RunResult run_watching_signals(const Scenario& scenario, const std::filesystem::path& dir,
                                const std::vector<Override>& overrides) {
   std::atomic<bool> interrupt{false};
-  auto running = std::async(std::launch::async, [&] {
-    return run_scenario(scenario, dir, overrides, {}, &interrupt);
-  });
+  auto running = std::async(std::launch::async,
+                            [&] { return run_scenario(scenario, dir, overrides, {}, &interrupt); });
   while (true) {
     {
       py::gil_scoped_release release;
@@ -122,7 +121,8 @@ RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool f
 ScenarioHandle load(const py::object& path, const py::object& set) {
   ScenarioHandle handle;
   handle.overrides = overrides_from(set);
-  handle.scenario = std::make_shared<const Scenario>(load_scenario(path_text(path), handle.overrides));
+  handle.scenario =
+      std::make_shared<const Scenario>(load_scenario(path_text(path), handle.overrides));
   return handle;
 }
 
@@ -141,30 +141,35 @@ void bind_run(py::module_& m) {
       .def_property_readonly("name", [](const ScenarioHandle& h) { return h.scenario->name; })
       .def_property_readonly("description",
                              [](const ScenarioHandle& h) { return h.scenario->description; })
-      .def_property_readonly("file", [](const ScenarioHandle& h) { return h.scenario->file.string(); })
-      .def_property_readonly("model_file",
-                             [](const ScenarioHandle& h) { return h.scenario->model_path.string(); })
-      .def_property_readonly("model", [](const ScenarioHandle& h) { return ModelHandle{h.scenario->model}; },
-                             "The scenario's model (with its gravity override).")
+      .def_property_readonly("file",
+                             [](const ScenarioHandle& h) { return h.scenario->file.string(); })
+      .def_property_readonly(
+          "model_file", [](const ScenarioHandle& h) { return h.scenario->model_path.string(); })
+      .def_property_readonly(
+          "model", [](const ScenarioHandle& h) { return ModelHandle{h.scenario->model}; },
+          "The scenario's model (with its gravity override).")
       .def_property_readonly("duration_s",
                              [](const ScenarioHandle& h) { return h.scenario->options.duration_s; })
-      .def_property_readonly("integrator", [](const ScenarioHandle& h) {
-        return std::string(to_string(h.scenario->options.integrator));
-      })
-      .def_property_readonly("initial_q",
-                             [](const ScenarioHandle& h) { return to_array(h.scenario->initial.q); },
-                             "q at time 0, in the model's coordinate order.")
-      .def_property_readonly("initial_qd",
-                             [](const ScenarioHandle& h) { return to_array(h.scenario->initial.qd); })
-      .def_property_readonly("notes", [](const ScenarioHandle& h) { return h.scenario->notes; },
-                             "What the reader left out or adjusted (the CLI prints them as note:).")
-      .def_property_readonly("overrides",
-                             [](const ScenarioHandle& h) { return override_texts(h.overrides); },
-                             "The overrides as 'key=value' texts, as --set would give them.")
+      .def_property_readonly("integrator",
+                             [](const ScenarioHandle& h) {
+                               return std::string(to_string(h.scenario->options.integrator));
+                             })
+      .def_property_readonly(
+          "initial_q", [](const ScenarioHandle& h) { return to_array(h.scenario->initial.q); },
+          "q at time 0, in the model's coordinate order.")
+      .def_property_readonly(
+          "initial_qd", [](const ScenarioHandle& h) { return to_array(h.scenario->initial.qd); })
+      .def_property_readonly(
+          "notes", [](const ScenarioHandle& h) { return h.scenario->notes; },
+          "What the reader left out or adjusted (the CLI prints them as note:).")
+      .def_property_readonly(
+          "overrides", [](const ScenarioHandle& h) { return override_texts(h.overrides); },
+          "The overrides as 'key=value' texts, as --set would give them.")
       .def("__repr__", [](const ScenarioHandle& h) {
-        return fmt::format("<bipedsim.Scenario {} ({}, {} s{})>", h.scenario->name,
-                           h.scenario->file.string(), h.scenario->options.duration_s,
-                           h.overrides.empty() ? "" : fmt::format(", {} overrides", h.overrides.size()));
+        return fmt::format(
+            "<bipedsim.Scenario {} ({}, {} s{})>", h.scenario->name, h.scenario->file.string(),
+            h.scenario->options.duration_s,
+            h.overrides.empty() ? "" : fmt::format(", {} overrides", h.overrides.size()));
       });
 
   py::class_<RunOutput>(m, "RunResult",
@@ -177,7 +182,8 @@ void bind_run(py::module_& m) {
                     "summary.json as a dict: completed, diverged, fell, joints, feet, walk, ...")
       .def_readonly("out", &RunOutput::out, "The results folder given as out=, else None.")
       .def("__repr__", [](const RunOutput& r) {
-        const bool completed = r.summary.contains("completed") && r.summary["completed"].cast<bool>();
+        const bool completed =
+            r.summary.contains("completed") && r.summary["completed"].cast<bool>();
         const std::size_t rows = r.columns.empty() ? 0 : py::len(r.log[py::str(r.columns.front())]);
         return fmt::format("<bipedsim.RunResult {}: {}, {} rows, {} columns>", r.scenario,
                            completed ? "completed" : "not completed", rows, r.columns.size());

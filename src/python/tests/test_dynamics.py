@@ -38,7 +38,8 @@ def test_model_properties(model):
     assert model.name == "paper_biped"
     assert model.nq == 9
     assert model.coordinate_names[:3] == ["x_hip", "z_hip", "pitch"]
-    assert model.actuated_joint_names == ["hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"]
+    assert model.actuated_joint_names == ["hip_l", "knee_l", "ankle_l",
+                                          "hip_r", "knee_r", "ankle_r"]
     assert model.actuated_coordinates == [3, 4, 5, 6, 7, 8]
     assert model.gravity_mps2 == 9.81
 
