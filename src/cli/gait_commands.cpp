@@ -7,15 +7,12 @@
 #include <fmt/format.h>
 
 #include "analysis/gait.hpp"
+#include "cli/examples_folder.hpp"
 #include "model/input_error.hpp"
 #include "model/model.hpp"
 
 namespace bipedsim {
 namespace {
-
-#ifndef BIPEDSIM_EXAMPLES_DIR
-#define BIPEDSIM_EXAMPLES_DIR "examples"
-#endif
 
 struct GaitArgs {
   std::string model;  // empty: the paper's biped
@@ -24,13 +21,9 @@ struct GaitArgs {
   GaitParameters p;
 };
 
-// The paper's biped: examples/models/paper_biped.yaml under the working folder (a checkout),
-// else the one in the source tree bipedsim was built from.
-std::filesystem::path paper_model_file() {
-  const std::filesystem::path here = "examples/models/paper_biped.yaml";
-  if (std::filesystem::exists(here)) return here;
-  return std::filesystem::path(BIPEDSIM_EXAMPLES_DIR) / "models" / "paper_biped.yaml";
-}
+// The paper's biped: examples/models/paper_biped.yaml of a checkout, an installed copy or the
+// source tree (examples_file).
+std::filesystem::path paper_model_file() { return examples_file("models/paper_biped.yaml"); }
 
 int cmd_gait(const GaitArgs& args) {
   const std::filesystem::path model_file =

@@ -1,0 +1,15 @@
+#pragma once
+// Where the examples (the paper's model and scenarios) are for a bipedsim that may be installed:
+// an installed bipedsim finds its own copy under <prefix>/share/bipedsim/examples, beside its
+// bin/ folder, so it does not need the source tree it was built from (docs/library.md).
+#include <filesystem>
+
+namespace bipedsim {
+
+/// The examples file `relative` (e.g. "models/paper_biped.yaml"), the first that exists of:
+/// examples/<relative> under the working folder (a checkout), the installed copy beside the
+/// executable, the source tree bipedsim was built from. When none exists, the last of them, so
+/// that the error of whoever opens it names a path.
+std::filesystem::path examples_file(const std::filesystem::path& relative);
+
+}  // namespace bipedsim
