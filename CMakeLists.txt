@@ -48,7 +48,7 @@ file(GLOB BIPEDSIM_SOURCES CONFIGURE_DEPENDS
   src/scenario/*.cpp src/analysis/*.cpp src/report/*.cpp)
 add_library(bipedsim_lib STATIC ${BIPEDSIM_SOURCES})
 set_target_properties(bipedsim_lib PROPERTIES OUTPUT_NAME bipedsim POSITION_INDEPENDENT_CODE ON)
-target_include_directories(bipedsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(bipedsim_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
   NLopt::nlopt PkgConfig::CAIRO Threads::Threads)
@@ -75,3 +75,5 @@ endif()
 if(BIPEDSIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/Install.cmake)  # cmake --install, find_package(bipedsim), bipedsim.pc; its tests
