@@ -102,11 +102,11 @@ if(BIPEDSIM_BUILD_TESTS AND BIPEDSIM_TEST_INSTALL)
     -DVERSION=${PROJECT_VERSION} -DIN_TREE_CONSUMER=$<TARGET_FILE:consumer_in_tree>
     -DBINDIR=${CMAKE_INSTALL_BINDIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
     -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR} -DEXAMPLESDIR=${BIPEDSIM_INSTALL_EXAMPLESDIR})
-  foreach(step prefix find_package pkg_config cli)
+  foreach(step prefix find_package pkg_config headers cli)
     add_test(NAME Install.${step} COMMAND ${CMAKE_COMMAND} ${install_test_args} -DSTEP=${step}
       -P ${PROJECT_SOURCE_DIR}/tests/install_test.cmake)
   endforeach()
   set_tests_properties(Install.prefix PROPERTIES FIXTURES_SETUP bipedsim_installed)
-  set_tests_properties(Install.find_package Install.pkg_config Install.cli PROPERTIES
+  set_tests_properties(Install.find_package Install.pkg_config Install.headers Install.cli PROPERTIES
     FIXTURES_REQUIRED bipedsim_installed)
 endif()

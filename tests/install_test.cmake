@@ -3,6 +3,7 @@
 #                 none but the executable names the source or build tree
 #   find_package  tests/consumer built with find_package(bipedsim) against the prefix
 #   pkg_config    tests/consumer/main.cpp compiled with `pkg-config --cflags --libs bipedsim`
+#   headers       every installed header, included from the prefix, compiles (pkg-config flags)
 #   cli           the installed bipedsim, moved to another folder: --version, run, gait
 # Each consumer must print what the same main.cpp built in the tree prints, byte for byte, and
 # figures that the physics fixes (check_consumer_output).
@@ -137,6 +138,26 @@ elseif(STEP STREQUAL "pkg_config")
   run_checked(out ${CXX} -std=c++20 -O2 ${SOURCE_DIR}/tests/consumer/main.cpp ${flags}
     -o ${build}/consumer)
   check_consumer_output(${build}/consumer)
+
+elseif(STEP STREQUAL "headers")
+  # One file including every installed header: each finds what it includes in the prefix (a
+  # header that includes one the install leaves out, such as src/cli's, fails here).
+  set(build ${WORK_DIR}/headers)
+  file(REMOVE_RECURSE ${build})
+  file(GLOB_RECURSE headers RELATIVE ${prefix}/${INCLUDEDIR} ${prefix}/${INCLUDEDIR}/bipedsim/*.hpp)
+  list(SORT headers)
+  set(text "")
+  foreach(header ${headers})
+    string(APPEND text "#include <${header}>\n")
+  endforeach()
+  file(WRITE ${build}/all_headers.cpp "${text}")
+  set(ENV{PKG_CONFIG_PATH} ${prefix}/${LIBDIR}/pkgconfig)
+  run_checked(flags pkg-config --cflags bipedsim)
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  run_checked(out ${CXX} -std=c++20 -Wall -Wextra -Wpedantic -Werror -fsyntax-only ${flags}
+    ${build}/all_headers.cpp)
+  list(LENGTH headers count)
+  message(STATUS "${count} installed headers compile")
 
 elseif(STEP STREQUAL "cli")
   # The prefix moved elsewhere, run from a folder with no examples/: what it finds is its own.
