@@ -48,7 +48,7 @@ file(GLOB BIPEDSIM_SOURCES CONFIGURE_DEPENDS
   src/scenario/*.cpp src/analysis/*.cpp src/report/*.cpp)
 add_library(bipedsim_lib STATIC ${BIPEDSIM_SOURCES})
 set_target_properties(bipedsim_lib PROPERTIES OUTPUT_NAME bipedsim POSITION_INDEPENDENT_CODE ON)
-target_include_directories(bipedsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(bipedsim_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
   NLopt::nlopt PkgConfig::CAIRO Threads::Threads)
@@ -82,3 +82,4 @@ option(BIPEDSIM_PYTHON "Build the Python module bipedsim (pybind11)" ON)
 if(BIPEDSIM_PYTHON)
   add_subdirectory(src/python)
 endif()
+include(cmake/Install.cmake)  # cmake --install, find_package(bipedsim), bipedsim.pc; its tests
