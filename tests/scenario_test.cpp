@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/input_error.hpp"
@@ -237,6 +238,26 @@ TEST(Overrides, BadPathsAndValuesAreErrorsNamingThem) {
   expect_override_error("integrator.dt_s=[1, 2", "not valid YAML");
   EXPECT_THROW(parse_override("no_equals_sign"), InputError);
   EXPECT_THROW(parse_override("=5"), InputError);
+}
+
+TEST(ScenarioFileErrors, UnreadableYamlAndSecondDocumentsAreErrorsAtTheirLine) {
+  // A stray ',' made yaml-cpp 0.7 return an empty scenario and ignore the rest of the file (and
+  // its LoadAll loop forever, fuzz_model's find); a second document used to be ignored silently.
+  const std::string good = "model: ../../../examples/models/triple_pendulum.yaml\nduration_s: 1\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"# comment\n,\n" + good, "inline.yaml:2:1: not valid YAML: cannot read past this character"},
+      {good + "---\nduration_s: 2\n", "inline.yaml:4:1: expected one YAML document, found 2"},
+  };
+  for (const auto& [text, expected] : cases) {
+    SCOPED_TRACE(text);
+    try {
+      load_scenario_from_string(text, (kData / "inline.yaml").string());
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  expect_override_error("duration_s=,", "not valid YAML: cannot read past this character");
 }
 
 TEST(Runner, WritesLogAndSummary) {

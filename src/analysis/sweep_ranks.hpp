@@ -39,7 +39,7 @@ class SweepRanks {
 
  private:
   int rank_ = 0, size_ = 1, local_size_ = 1;
-  bool initialised_ = false;
+  [[maybe_unused]] bool initialised_ = false;  // used only with MPI (BIPEDSIM_HAVE_MPI)
 };
 
 }  // namespace bipedsim

@@ -2,16 +2,43 @@
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 #include <system_error>
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/node/parse.h>
+#include <yaml-cpp/parser.h>
 
 namespace bipedsim {
 namespace {
 
 std::string mebibytes(std::uintmax_t bytes) {
   return fmt::format("{:.4g} MiB", static_cast<double>(bytes) / static_cast<double>(1 << 20));
+}
+
+// Where each document of a YAML stream starts; every other event is ignored.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+SourceLocation at(const std::string& file_name, const YAML::Mark& mark) {
+  return SourceLocation{file_name, mark.line + 1, mark.column + 1};
 }
 
 }  // namespace
@@ -62,6 +89,31 @@ InputError yaml_input_error(const YAML::Exception& error, const std::string& fil
                                          "a few hundred levels; bipedsim's files need fewer "
                                          "than ten)", prefix));
   return InputError(where, fmt::format("{}{}", prefix, error.msg));
+}
+
+YAML::Node load_single_yaml_document(const std::string& text, const std::string& file_name,
+                                     std::string_view syntax_prefix) {
+  try {
+    // First the event stream alone, to count the documents and to stop where the reader makes
+    // no progress; only then the node tree, which cannot loop any more.
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentStarts documents;
+    while (parser.HandleNextDocument(documents)) {
+      const auto& starts = documents.starts;
+      if (starts.size() >= 2 && starts.back().pos <= starts[starts.size() - 2].pos)
+        throw InputError(at(file_name, starts.back()),
+                         fmt::format("{}cannot read past this character (expected a key, a value, "
+                                     "a '- ' list item or a '#' comment)", syntax_prefix));
+    }
+    if (documents.starts.size() > 1)
+      throw InputError(at(file_name, documents.starts[1]),
+                       fmt::format("expected one YAML document, found {} (remove the '---' "
+                                   "separators)", documents.starts.size()));
+    return YAML::Load(text);
+  } catch (const YAML::Exception& error) {
+    throw yaml_input_error(error, file_name, syntax_prefix);
+  }
 }
 
 }  // namespace bipedsim

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include <yaml-cpp/exceptions.h>
+#include <yaml-cpp/node/node.h>
 
 #include "model/input_error.hpp"
 
@@ -32,5 +33,14 @@ std::string read_input_file(const std::filesystem::path& path, std::string_view 
 /// parses (its DeepRecursion, ~500 levels) is said as such instead of its "bad file".
 InputError yaml_input_error(const YAML::Exception& error, const std::string& file_name,
                             std::string_view prefix);
+
+/// The one YAML document of a model or scenario file's text (a null node for text with none,
+/// e.g. only comments). Throws InputError at the line and column: a YAML syntax error (message
+/// after `syntax_prefix`), a second document ("expected one YAML document, found N"), or text the
+/// YAML reader cannot get past. Why the last: yaml-cpp 0.7 reads a stray ',' where a value should
+/// start as an empty document and never moves on, so its LoadAll loops forever (found by
+/// fuzz_model, docs/fuzzing.md) and its Load returns null, hiding the rest of the file.
+YAML::Node load_single_yaml_document(const std::string& text, const std::string& file_name,
+                                     std::string_view syntax_prefix);
 
 }  // namespace bipedsim

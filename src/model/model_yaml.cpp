@@ -413,23 +413,11 @@ constexpr std::string_view kTopKeys = "name, gravity_mps2, bodies, joints, point
 
 ModelSpec parse_model_spec(const std::string& yaml_text, const std::string& file_name) {
   const Reader reader(file_name);
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(yaml_text);
-  } catch (const YAML::ParserException& error) {
-    throw yaml_input_error(error, file_name, "YAML syntax error: ");
-  } catch (const YAML::Exception& error) {
-    throw InputError(SourceLocation{file_name, 0, 0}, std::string("YAML error: ") + error.what());
-  }
-  if (documents.empty() || (documents.size() == 1 && documents.front().IsNull())) {
+  const YAML::Node root = load_single_yaml_document(yaml_text, file_name, "YAML syntax error: ");
+  if (!root.IsDefined() || root.IsNull()) {
     throw InputError(SourceLocation{file_name, 0, 0},
                      "the model file is empty (expected a map with keys " + std::string(kTopKeys) + ")");
   }
-  if (documents.size() > 1) {
-    reader.fail(documents[1], "expected one YAML document, found " + std::to_string(documents.size()) +
-                                  " (remove the '---' separators)");
-  }
-  const YAML::Node& root = documents.front();
   if (!root.IsMap()) {
     reader.fail(root, "the top level must be a map with keys " + std::string(kTopKeys) + ", got " +
                           describe(root));

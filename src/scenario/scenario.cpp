@@ -349,10 +349,10 @@ void apply_override(YAML::Node& root, const Override& o, const std::vector<const
   const SourceLocation where{"--set " + o.key + "=" + o.value, 0, 0};
   YAML::Node value;
   try {
-    value = YAML::Load(o.value);
-  } catch (const YAML::Exception& e) {
-    // The message without yaml-cpp's line and column: a --set value is one line.
-    throw InputError(where, yaml_input_error(e, "", "the value is not valid YAML: ").message());
+    value = load_single_yaml_document(o.value, "", "the value is not valid YAML: ");
+  } catch (const InputError& e) {
+    // The message without the line and column: a --set value is one line.
+    throw InputError(where, e.message());
   }
   const std::vector<std::string> parts = split_path(o.key);
   YAML::Node current = root;
@@ -872,12 +872,7 @@ Scenario read_tree(const YAML::Node& root, const Reader& r) {
 // The scenario's YAML tree with the overrides written into it.
 YAML::Node tree_with_overrides(const std::string& text, const std::string& file_name,
                                const std::vector<Override>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw yaml_input_error(e, file_name, "not valid YAML: ");
-  }
+  YAML::Node root = load_single_yaml_document(text, file_name, "not valid YAML: ");
   for (const Override& o : overrides) {
     const auto specs = check_override_path(o);
     if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);

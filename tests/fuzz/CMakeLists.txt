@@ -1,0 +1,37 @@
+# libFuzzer targets of the input parsers (issue "Reliability", docs/fuzzing.md). Built only in a
+# clang tree configured with -DBIPEDSIM_FUZZ=ON (scripts/test.sh makes build-fuzz), where the whole
+# library carries libFuzzer's coverage instrumentation and AddressSanitizer + UBSan.
+enable_testing()
+
+set(BIPEDSIM_FUZZ_SECONDS 45 CACHE STRING "Seconds each fuzz target runs in its ctest test")
+
+# Seed corpora: the examples and the test data (good and bad files); dictionaries of the formats'
+# keys so mutations reach past the first unknown-key check.
+set(seeds_model ${PROJECT_SOURCE_DIR}/examples/models ${PROJECT_SOURCE_DIR}/tests/data/models)
+set(seeds_scenario ${PROJECT_SOURCE_DIR}/examples/scenarios ${PROJECT_SOURCE_DIR}/tests/data/scenarios)
+set(seeds_trajectory ${PROJECT_SOURCE_DIR}/tests/data/trajectories/good
+  ${PROJECT_SOURCE_DIR}/tests/data/trajectories/bad ${PROJECT_SOURCE_DIR}/examples/scenarios)
+set(seeds_set ${CMAKE_CURRENT_SOURCE_DIR}/seeds/set)
+
+add_custom_target(fuzz_targets)
+foreach(target model scenario trajectory set)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE bipedsim_lib)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${target} PRIVATE
+    BIPEDSIM_FUZZ_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(fuzz_targets fuzz_${target})
+
+  # Every input that once crashed a target, run once (tests/fuzz/regressions/<target>/).
+  add_test(NAME FuzzRegressions.${target}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${target}>
+      regressions ${CMAKE_CURRENT_BINARY_DIR}/work/${target}
+      ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target} ${seeds_${target}})
+  # Fuzzing for a bounded time from the seeds; a crash, hang (> 10 s an input), leak, sanitizer
+  # report or more than 2.5 GB fails the test and leaves the input in work/<target>/artifacts/.
+  add_test(NAME Fuzz.${target}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${target}>
+      ${BIPEDSIM_FUZZ_SECONDS} ${CMAKE_CURRENT_BINARY_DIR}/work/${target}
+      ${CMAKE_CURRENT_SOURCE_DIR}/${target}.dict ${seeds_${target}})
+  set_tests_properties(Fuzz.${target} PROPERTIES TIMEOUT 600)
+endforeach()
