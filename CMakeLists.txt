@@ -6,6 +6,7 @@ option(BIPEDSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(BIPEDSIM_WERROR "Treat compiler warnings as errors" OFF)
 option(BIPEDSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BIPEDSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BIPEDSIM_FUZZ "Build the libFuzzer targets of the parsers (clang; tests/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +22,16 @@ if(BIPEDSIM_WERROR)
 endif()
 if(BIPEDSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(BIPEDSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BIPEDSIM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The whole library carries the fuzzer's coverage and both sanitizers; the fuzz targets link
+  # libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -74,4 +85,7 @@ if(BIPEDSIM_BUILD_TESTS)
 endif()
 if(BIPEDSIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(BIPEDSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# The whole test suite: install, build a sanitized tree (address + undefined) and a release tree
-# with warnings as errors, run every test in both. The last line is ctest's summary.
+# The whole test suite: install, build a sanitized tree (address + undefined), a release tree
+# with warnings as errors and a clang tree of the parsers' fuzz targets (libFuzzer, ASan + UBSan);
+# run every test in the first two and each fuzz target for a bounded time (docs/fuzzing.md).
+# The last line is ctest's summary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIPEDSIM_SANITIZE=ON \
   -DBIPEDSIM_WERROR=ON -DBIPEDSIM_BUILD_BENCH=OFF
 bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release -DBIPEDSIM_WERROR=ON
+CC=clang CXX=clang++ BUILD_TARGET=fuzz_targets bash scripts/build.sh build-fuzz \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIPEDSIM_FUZZ=ON -DBIPEDSIM_WERROR=ON \
+  -DBIPEDSIM_BUILD_TESTS=OFF -DBIPEDSIM_BUILD_BENCH=OFF -DBIPEDSIM_MPI=OFF \
+  -DBIPEDSIM_FUZZ_SECONDS="${BIPEDSIM_FUZZ_SECONDS:-45}"
 echo "== tests under AddressSanitizer + UndefinedBehaviorSanitizer"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)" --timeout 600
+echo "== fuzzing the parsers (libFuzzer), ${BIPEDSIM_FUZZ_SECONDS:-45} s a target"
+ctest --test-dir build-fuzz -V -j"$(nproc)" --timeout 600
 echo "== tests, release build"
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
