@@ -485,7 +485,7 @@ TEST(ModelYamlErrors, InlineCases) {
        "'actuated' must be true or false, got 'maybe'"},
       {"name: x\n" + bodies + "joints: []\npoints:\n  - {name: p, body: a, position_m: [0, 0], friction: 2}\n", 6,
        "point 'p': 'friction' must be true or false, got '2'"},
-      {"name: x\n---\nname: y\n", 3, "expected one YAML document, found 2"},
+      {"name: x\n---\nname: y\n", 2, "expected one YAML document, found 2"},  // at the ---
       {"name: x\n  bodies: []\n", 2, "YAML syntax error"},
       // yaml-cpp 0.7 reads a stray ',' as an empty document forever (fuzz_model found it: the
       // file tests/fuzz/regressions/model/ is the fuzzer's input); now an error at the comma.

@@ -246,7 +246,7 @@ TEST(ScenarioFileErrors, UnreadableYamlAndSecondDocumentsAreErrorsAtTheirLine) {
   const std::string good = "model: ../../../examples/models/triple_pendulum.yaml\nduration_s: 1\n";
   const std::pair<std::string, std::string> cases[] = {
       {"# comment\n,\n" + good, "inline.yaml:2:1: not valid YAML: cannot read past this character"},
-      {good + "---\nduration_s: 2\n", "inline.yaml:4:1: expected one YAML document, found 2"},
+      {good + "---\nduration_s: 2\n", "inline.yaml:3:1: expected one YAML document, found 2"},
   };
   for (const auto& [text, expected] : cases) {
     SCOPED_TRACE(text);
