@@ -95,5 +95,6 @@ if(BIPEDSIM_PYTHON)
 endif()
 include(cmake/Install.cmake)  # cmake --install, find_package(bipedsim), bipedsim.pc; its tests
 if(BIPEDSIM_FUZZ)
+  enable_testing()  # here, not only in tests/fuzz: ctest at the tree's top finds them then
   add_subdirectory(tests/fuzz)
 endif()

@@ -1,8 +1,6 @@
 # libFuzzer targets of the input parsers (issue "Reliability", docs/fuzzing.md). Built only in a
 # clang tree configured with -DBIPEDSIM_FUZZ=ON (scripts/test.sh makes build-fuzz), where the whole
 # library carries libFuzzer's coverage instrumentation and AddressSanitizer + UBSan.
-enable_testing()
-
 set(BIPEDSIM_FUZZ_SECONDS 45 CACHE STRING "Seconds each fuzz target runs in its ctest test")
 
 # Seed corpora: the examples and the test data (good and bad files); dictionaries of the formats'
