@@ -53,6 +53,7 @@ target_link_libraries(bipedsim_lib PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohma
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
   NLopt::nlopt PkgConfig::CAIRO Threads::Threads)
 target_link_libraries(bipedsim_lib PUBLIC OpenMP::OpenMP_CXX)
+include(cmake/Urdf.cmake)  # urdfdom for `bipedsim import urdf` / `export urdf`
 if(BIPEDSIM_MPI)
   target_link_libraries(bipedsim_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(bipedsim_lib PRIVATE BIPEDSIM_HAVE_MPI=1)

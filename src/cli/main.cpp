@@ -25,6 +25,7 @@
 #include "cli/report_commands.hpp"
 #include "cli/sweep_commands.hpp"
 #include "cli/tune_commands.hpp"
+#include "cli/urdf_commands.hpp"
 #include "dynamics/dynamics.hpp"
 #include "model/input_error.hpp"
 #include "model/mjcf.hpp"
@@ -361,6 +362,9 @@ int main_impl(int argc, char** argv) {
   mjcf->add_option("-o,--output", export_args.output, "Output file (default: standard output)")
       ->type_name("FILE");
 
+  std::function<int()> urdf_action;  // import urdf, export urdf (src/cli/urdf_commands)
+  register_urdf_commands(app, *exp, [&](std::function<int()> action) { urdf_action = std::move(action); });
+
   std::function<int()> tune_action;  // tune servo|ground|friction, stepinfo (src/cli/tune_commands)
   register_tune_commands(app, [&](std::function<int()> action) { tune_action = std::move(action); });
 
@@ -386,6 +390,7 @@ int main_impl(int argc, char** argv) {
   if (run->parsed()) return cmd_run(run_args);
   if (dyn->parsed()) return cmd_dynamics(dyn_args);
   if (mjcf->parsed()) return cmd_export_mjcf(export_args);
+  if (urdf_action) return urdf_action();
   if (tune_action) return tune_action();
   if (report_action) return report_action();
   if (gait_action) return gait_action();

@@ -1,6 +1,6 @@
 #include "model/mjcf.hpp"
 
-#include <fmt/format.h>
+#include "model/xml_text.hpp"
 
 #include <cmath>
 #include <string_view>
@@ -8,34 +8,10 @@
 namespace bipedsim {
 namespace {
 
-// Shortest text that reads back as the same double (exact round trip, like %.17g but readable).
-std::string num(double v) { return fmt::format("{}", v); }
+std::string num(double v) { return exact_number(v); }
 
 // A point (x, z) of the plane as an MJCF 3-vector.
 std::string vec3(const Vec2& p) { return num(p.x()) + " 0 " + num(p.y()); }
-
-// Text inside an XML comment may not contain "--".
-std::string comment_safe(std::string text) {
-  for (size_t at = text.find("--"); at != std::string::npos; at = text.find("--", at))
-    text.replace(at, 2, "- -");
-  return text;
-}
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // The joint tree of a spec: for each body (and the world, index -1 -> slot 0), the joints that
 // carry its children, in spec order; and where each joint's coordinates start in q.
@@ -115,11 +91,11 @@ class Writer {
     if (joint.origin_pitch_rad != 0.0) open += " axisangle=\"0 1 0 " + num(joint.origin_pitch_rad) + "\"";
     line(depth, open + ">");
     const int d = depth + 1;
-    line(d, "<!-- joint '" + comment_safe(joint.name) + "' (" +
+    line(d, "<!-- joint '" + xml_comment_safe(joint.name) + "' (" +
                 (joint.type == JointType::weld       ? std::string("weld")
                  : joint.type == JointType::revolute ? std::string("revolute")
                                                      : std::string("planar")) +
-                ") from '" + comment_safe(joint.parent) + "' -->");
+                ") from '" + xml_comment_safe(joint.parent) + "' -->");
 
     const std::string inertia = num(body.inertia_kgm2);
     line(d, "<inertial pos=\"" + vec3(body.com_m) + "\" mass=\"" + num(body.mass_kg) +

@@ -1,0 +1,78 @@
+#include "cli/urdf_commands.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "model/model.hpp"
+#include "model/model_writer.hpp"
+#include "model/urdf.hpp"
+#include "report/csv.hpp"
+
+namespace bipedsim {
+namespace {
+
+struct UrdfArgs {
+  std::string input;
+  std::string output;  // empty or "-": standard output
+  bool fixed_base = false;
+};
+
+// Text to the output file, or to standard output.
+void emit(const std::string& output, const std::string& text) {
+  if (output.empty() || output == "-") {
+    std::cout << text;
+    std::cout.flush();
+  } else {
+    write_file_atomically(output, text);
+  }
+}
+
+int cmd_import_urdf(const UrdfArgs& args) {
+  const UrdfImport imported = import_urdf(args.input, UrdfImportOptions{args.fixed_base});
+  for (const std::string& warning : imported.warnings) fmt::print(stderr, "warning: {}\n", warning);
+  const Model& model = imported.model;
+  emit(args.output, model_to_yaml(model.spec(), "Imported by `bipedsim import urdf` from " + args.input +
+                                                    " (docs/urdf.md).\nThe format: docs/model_format.md."));
+  if (!(args.output.empty() || args.output == "-")) {
+    fmt::print("wrote {}: {} bodies, {} joints, {} points; nq = {} ({})\n", args.output,
+               model.spec().bodies.size(), model.spec().joints.size(), model.spec().points.size(), model.nq(),
+               fmt::join(model.coordinate_names(), ", "));
+  }
+  return 0;
+}
+
+int cmd_export_urdf(const UrdfArgs& args) {
+  emit(args.output, export_urdf(load_model(args.input)));
+  return 0;
+}
+
+}  // namespace
+
+void register_urdf_commands(CLI::App& app, CLI::App& export_command,
+                            std::function<void(std::function<int()>)> set_action) {
+  auto args = std::make_shared<UrdfArgs>();
+  auto* import = app.add_subcommand("import", "Read a model from another format");
+  import->require_subcommand(1);
+  auto* urdf = import->add_subcommand(
+      "urdf", "Read a URDF robot whose joints all turn about y (the sagittal plane) as a bipedsim model "
+              "file (docs/urdf.md)");
+  urdf->add_option("file", args->input, "URDF file")->required()->type_name("FILE");
+  urdf->add_option("-o,--output", args->output, "Model file to write (YAML; default: standard output)")
+      ->type_name("FILE");
+  urdf->add_flag("--fixed-base", args->fixed_base,
+                 "Weld the root link to the world at the origin (default: it floats in the plane; a root "
+                 "link named 'world' is always the fixed world)");
+  urdf->callback([args, set_action] { set_action([args] { return cmd_import_urdf(*args); }); });
+
+  auto* out = export_command.add_subcommand("urdf", "Write the model as URDF (XML; docs/urdf.md)");
+  out->add_option("model", args->input, "Model file (YAML)")->required()->type_name("FILE");
+  out->add_option("-o,--output", args->output, "Output file (default: standard output)")->type_name("FILE");
+  out->callback([args, set_action] { set_action([args] { return cmd_export_urdf(*args); }); });
+}
+
+}  // namespace bipedsim

@@ -1,0 +1,128 @@
+#include "model/model_writer.hpp"
+
+#include "model/xml_text.hpp"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace bipedsim {
+namespace {
+
+std::string num(double value) { return exact_number(value); }
+
+std::string vec(const Vec2& v) { return fmt::format("[{}, {}]", num(v.x()), num(v.y())); }
+
+// A name as a YAML scalar: plain when it cannot be mistaken for YAML syntax, else double-quoted.
+std::string name(std::string_view text) {
+  bool plain = !text.empty() && (std::isalnum(static_cast<unsigned char>(text.front())) || text.front() == '_');
+  for (const char c : text) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/';
+    plain = plain && ok;
+  }
+  if (plain) return std::string(text);
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      quoted += '\\';
+      quoted += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      quoted += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "\"";
+}
+
+std::string shape_yaml(const Shape& shape) {
+  switch (shape.kind) {
+    case Shape::Kind::segment:
+      return "{type: segment, from_m: " + vec(shape.from_m) + ", to_m: " + vec(shape.to_m) +
+             ", radius_m: " + num(shape.radius_m) + "}";
+    case Shape::Kind::box:
+      return "{type: box, center_m: " + vec(shape.center_m) + ", size_m: " + vec(shape.size_m) + "}";
+    case Shape::Kind::circle:
+      return "{type: circle, center_m: " + vec(shape.center_m) + ", radius_m: " + num(shape.radius_m) + "}";
+    case Shape::Kind::none:
+      break;
+  }
+  return {};
+}
+
+const char* type_name(JointType type) {
+  switch (type) {
+    case JointType::revolute: return "revolute";
+    case JointType::weld: return "weld";
+    case JointType::planar: return "planar";
+  }
+  return "revolute";
+}
+
+// The coordinate names Model::compile gives a joint that names none (docs/model_format.md).
+std::vector<std::string> default_coordinates(const Joint& joint) {
+  switch (joint.type) {
+    case JointType::revolute: return {joint.name};
+    case JointType::planar: return {joint.name + "_x", joint.name + "_z", joint.name + "_pitch"};
+    case JointType::weld: break;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string model_to_yaml(const ModelSpec& spec, const std::string& header) {
+  std::ostringstream out;
+  if (!header.empty()) {
+    std::istringstream lines(header);
+    for (std::string line; std::getline(lines, line);) {
+      out << '#';
+      if (!line.empty()) out << ' ' << line;
+      out << '\n';
+    }
+  }
+  out << "name: " << name(spec.name) << '\n';
+  out << "gravity_mps2: " << num(spec.gravity_mps2) << "\n\nbodies:\n";
+  for (const Body& body : spec.bodies) {
+    out << "  - name: " << name(body.name) << '\n'
+        << "    mass_kg: " << num(body.mass_kg) << '\n'
+        << "    com_m: " << vec(body.com_m) << '\n'
+        << "    inertia_kgm2: " << num(body.inertia_kgm2) << '\n';
+    if (body.shape.kind != Shape::Kind::none) out << "    shape: " << shape_yaml(body.shape) << '\n';
+  }
+  out << "\njoints:" << (spec.joints.empty() ? " []\n" : "\n");
+  for (const Joint& joint : spec.joints) {
+    out << "  - name: " << name(joint.name) << '\n'
+        << "    type: " << type_name(joint.type) << '\n'
+        << "    parent: " << name(joint.parent) << '\n'
+        << "    child: " << name(joint.child) << '\n';
+    if (!joint.origin_m.isZero(0.0)) out << "    origin_m: " << vec(joint.origin_m) << '\n';
+    if (joint.origin_pitch_rad != 0.0) out << "    origin_pitch_rad: " << num(joint.origin_pitch_rad) << '\n';
+    if (joint.limits) {
+      out << "    limits_rad: [" << num(joint.limits->lower_rad) << ", " << num(joint.limits->upper_rad) << "]\n";
+    }
+    if (!joint.coordinates.empty() && joint.coordinates != default_coordinates(joint)) {
+      out << "    coordinates: [";
+      for (std::size_t i = 0; i < joint.coordinates.size(); ++i) {
+        out << (i ? ", " : "") << name(joint.coordinates[i]);
+      }
+      out << "]\n";
+    }
+    if (joint.type == JointType::revolute && !joint.actuated) out << "    actuated: false\n";
+  }
+  if (!spec.points.empty()) {
+    out << "\npoints:\n";
+    for (const Point& point : spec.points) {
+      out << "  - {name: " << name(point.name) << ", body: " << name(point.body)
+          << ", position_m: " << vec(point.position_m) << (point.friction ? ", friction: true" : "")
+          << "}\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace bipedsim
