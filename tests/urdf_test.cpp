@@ -265,6 +265,22 @@ TEST(UrdfImport, RootLinkOtherThanWorldFloatsOrIsWelded) {
   EXPECT_EQ(floating.total_mass_kg(), 7.0);
 }
 
+TEST(UrdfImport, ExportWithTheFloatingBaseAsRootLinkGivesTheSameModel) {
+  // Drop the world link and the planar base joint, as a ROS tool wants a floating robot: the
+  // root link pelvis floats on the joint "base" the import adds, named by <bipedsim> as before.
+  const Model biped = load_model(source_path("examples/models/paper_biped.yaml"));
+  std::string urdf = export_urdf(biped);
+  const auto erase = [&urdf](const std::string& from, const std::string& through) {
+    const std::size_t start = urdf.find(from);
+    ASSERT_NE(start, std::string::npos) << from;
+    urdf.erase(start, urdf.find(through, start) + through.size() - start);
+  };
+  erase("<link name=\"world\"/>", "\n");
+  erase("<joint name=\"base\" type=\"planar\">", "</joint>\n");
+  ASSERT_EQ(urdf.find("world"), std::string::npos);
+  expect_same_model(biped, import_urdf_from_string(urdf, "free.urdf").model);
+}
+
 // The InputError importing `text` throws.
 std::string import_error(const std::string& text) {
   try {
