@@ -15,6 +15,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "cli_run.hpp"
+#include "mujoco_util.hpp"
 #include "dynamics/dynamics.hpp"
 #include "model/model.hpp"
 #include "model/model_writer.hpp"
@@ -248,6 +249,42 @@ TEST(UrdfImport, RosStyleTwoLinkLegHasTheDoublePendulumMassMatrix) {
   q[1] = -0.5;
   mass_matrix(leg, q, minus, data);
   EXPECT_NEAR(plus(0, 1) - minus(0, 1), 2.0 * 2.0 * 0.4 * 0.03 * std::sin(0.5), 1e-14);
+}
+
+TEST(UrdfImport, RosStyleTwoLinkLegMatchesMujocosOwnUrdfReading) {
+  // MuJoCo reads URDF itself (its own parser, full 3D inertias and poses): an oracle independent
+  // of our import. Its knee angle is the URDF one, about -y: ours is minus it, so with
+  // S = diag(1, -1), M_ours(q) = S M_mujoco(S q) S and qdd_ours = S qdd_mujoco.
+  const Model leg = import_urdf(urdf_file("two_link_leg.urdf")).model;
+  char error[1024] = "";
+  const testing::MjModelPtr mj(mj_loadXML(urdf_file("two_link_leg.urdf").c_str(), nullptr, error, sizeof error));
+  ASSERT_NE(mj, nullptr) << error;
+  ASSERT_EQ(mj->nv, 2);
+  const testing::MjDataPtr d = testing::make_data(mj.get());
+  DynamicsData data(leg);
+  for (const auto& [hip, knee] : {std::pair{0.4, 0.7}, {-1.0, 1.9}, {1.2, 0.0}}) {
+    SCOPED_TRACE(knee);
+    d->qpos[0] = hip;
+    d->qpos[1] = -knee;
+    d->qvel[0] = d->qvel[1] = 0.0;  // at rest: MuJoCo's damping (the hip's 0.1) does nothing
+    mj_forward(mj.get(), d.get());
+    double full[4];
+    mj_fullM(mj.get(), full, d->qM);
+    VecX q(2), qd = VecX::Zero(2), tau = VecX::Zero(2), qdd;
+    q << hip, knee;
+    MatX mass;
+    mass_matrix(leg, q, mass, data);
+    // MuJoCo diagonalizes the thigh's tensor (it has products of inertia) iteratively, which
+    // leaves ~1e-11 kg m^2 in M00 (measured 9.8e-12); M is of order 1. A wrong mapping (iyy of
+    // the unturned shank tensor: 0.04 for 0.025, or the knee's sign) changes it by 1e-2.
+    EXPECT_NEAR(mass(0, 0), full[0], 1e-10);
+    EXPECT_NEAR(mass(0, 1), -full[1], 1e-10);
+    EXPECT_NEAR(mass(1, 1), full[3], 1e-10);
+    forward_dynamics(leg, q, qd, tau, {}, qdd, data);
+    // qdd = M^-1 (gravity): that 1e-11 relative, amplified by M's conditioning (measured 7e-11).
+    EXPECT_NEAR(qdd[0], d->qacc[0], 1e-9 * (1.0 + std::abs(qdd[0])));
+    EXPECT_NEAR(qdd[1], -d->qacc[1], 1e-9 * (1.0 + std::abs(qdd[1])));
+  }
 }
 
 TEST(UrdfImport, RootLinkOtherThanWorldFloatsOrIsWelded) {

@@ -39,7 +39,7 @@
       <!-- turned about y only, with a product of inertia: neither changes iyy -->
       <origin xyz="0.01 0.02 -0.2" rpy="0 0.5 0"/>
       <mass value="3.0"/>
-      <inertia ixx="0.05" ixy="0.001" ixz="0" iyy="0.04" iyz="0.002" izz="0.005"/>
+      <inertia ixx="0.04" ixy="0.001" ixz="0" iyy="0.04" iyz="0.002" izz="0.01"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -61,7 +61,7 @@
       <!-- roll pi/2 lays the inertial z axis along the link's -y: iyy of the link is izz here -->
       <origin xyz="0.03 0 -0.2" rpy="1.5707963267948966 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.025"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.04" iyz="0" izz="0.025"/>
     </inertial>
   </link>
 
