@@ -139,6 +139,23 @@ TEST_P(ExampleRoundTrip, ImportedModelWrittenAsYamlReadsBackTheSame) {
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleRoundTrip,
                          ::testing::Values("paper_biped", "compass_gait", "triple_pendulum", "simplest_walker"));
 
+TEST(ModelWriter, NamesThatLookLikeYamlAreQuoted) {
+  ModelBuilder builder("leg #1: left");
+  builder.gravity(1.625)
+      .body("thigh [l]", 1.0, Vec2(1e-5, -0.2), 1.0 / 3.0)
+      .body("- shank, \"l\"", 2.0, Vec2(0, -0.2), 0.0)
+      .revolute("hip: l", "world", "thigh [l]", Vec2(0, 1), JointLimits{-1.0, 0.5})
+      .revolute("true", "thigh [l]", "- shank, \"l\"", Vec2(0, -0.4))
+      .point("{toe}", "- shank, \"l\"", Vec2(0.1, -0.4), true);
+  const Model model = builder.build();
+  const std::string yaml = model_to_yaml(model.spec());
+  EXPECT_THAT(yaml, HasSubstr("name: \"leg #1: left\""));
+  EXPECT_THAT(yaml, HasSubstr("name: \"- shank, \\\"l\\\"\""));
+  expect_same_model(model, load_model_from_string(yaml, "quoted.yaml"));
+  // The same names through URDF: XML-escaped in the export, unescaped by the parser.
+  expect_same_model(model, import_urdf_from_string(export_urdf(model), "quoted.urdf").model);
+}
+
 TEST(UrdfExport, UrdfdomReadsThePaperBipedsTreeAndNumbers) {
   const Model biped = load_model(source_path("examples/models/paper_biped.yaml"));
   const auto urdf = urdf::parseURDF(export_urdf(biped));

@@ -1,5 +1,6 @@
 #include "model/mjcf.hpp"
 
+#include "model/joint_names.hpp"
 #include "model/xml_text.hpp"
 
 #include <cmath>
@@ -92,9 +93,7 @@ class Writer {
     line(depth, open + ">");
     const int d = depth + 1;
     line(d, "<!-- joint '" + xml_comment_safe(joint.name) + "' (" +
-                (joint.type == JointType::weld       ? std::string("weld")
-                 : joint.type == JointType::revolute ? std::string("revolute")
-                                                     : std::string("planar")) +
+                joint_type_name(joint.type) +
                 ") from '" + xml_comment_safe(joint.parent) + "' -->");
 
     const std::string inertia = num(body.inertia_kgm2);

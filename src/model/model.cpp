@@ -1,20 +1,13 @@
 #include "model/model.hpp"
 
+#include "model/joint_names.hpp"
+
 #include <cmath>
 #include <map>
 #include <set>
 
 namespace bipedsim {
 namespace {
-
-const char* type_name(JointType type) {
-  switch (type) {
-    case JointType::revolute: return "revolute";
-    case JointType::weld: return "weld";
-    case JointType::planar: return "planar";
-  }
-  return "?";
-}
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
@@ -69,7 +62,7 @@ void validate_joints(const ModelSpec& spec) {
             "joint '" + j.name + "': origin must be finite");
     const size_t expected = j.type == JointType::planar ? 3 : (j.type == JointType::revolute ? 1 : 0);
     require(j.coordinates.empty() || j.coordinates.size() == expected, j.where,
-            "joint '" + j.name + "': a " + type_name(j.type) + " joint has " +
+            "joint '" + j.name + "': a " + joint_type_name(j.type) + " joint has " +
                 std::to_string(expected) + " coordinate name(s), got " +
                 std::to_string(j.coordinates.size()));
     if (j.limits) {
@@ -149,7 +142,7 @@ Model Model::compile(ModelSpec spec) {
         j.actuated = false;
         break;
       case JointType::revolute: {
-        if (j.coordinates.empty()) j.coordinates = {j.name};
+        if (j.coordinates.empty()) j.coordinates = default_coordinate_names(j);
         m.links_.push_back({parent_frame.link, joint_frame, DofKind::hinge, Mat3::Zero(), child});
         m.body_frames_[child] = {m.nq() - 1, Transform2{}};
         add_coordinate(j, j.coordinates[0]);
@@ -160,7 +153,7 @@ Model Model::compile(ModelSpec spec) {
         break;
       }
       case JointType::planar: {
-        if (j.coordinates.empty()) j.coordinates = {j.name + "_x", j.name + "_z", j.name + "_pitch"};
+        if (j.coordinates.empty()) j.coordinates = default_coordinate_names(j);
         j.actuated = false;
         m.links_.push_back({parent_frame.link, joint_frame, DofKind::slide_x, Mat3::Zero(), -1});
         m.links_.push_back({m.nq() - 1, Transform2{}, DofKind::slide_z, Mat3::Zero(), -1});

@@ -1,5 +1,6 @@
 #include "model/model_writer.hpp"
 
+#include "model/joint_names.hpp"
 #include "model/xml_text.hpp"
 
 #include <fmt/format.h>
@@ -54,25 +55,6 @@ std::string shape_yaml(const Shape& shape) {
   return {};
 }
 
-const char* type_name(JointType type) {
-  switch (type) {
-    case JointType::revolute: return "revolute";
-    case JointType::weld: return "weld";
-    case JointType::planar: return "planar";
-  }
-  return "revolute";
-}
-
-// The coordinate names Model::compile gives a joint that names none (docs/model_format.md).
-std::vector<std::string> default_coordinates(const Joint& joint) {
-  switch (joint.type) {
-    case JointType::revolute: return {joint.name};
-    case JointType::planar: return {joint.name + "_x", joint.name + "_z", joint.name + "_pitch"};
-    case JointType::weld: break;
-  }
-  return {};
-}
-
 }  // namespace
 
 std::string model_to_yaml(const ModelSpec& spec, const std::string& header) {
@@ -97,7 +79,7 @@ std::string model_to_yaml(const ModelSpec& spec, const std::string& header) {
   out << "\njoints:" << (spec.joints.empty() ? " []\n" : "\n");
   for (const Joint& joint : spec.joints) {
     out << "  - name: " << name(joint.name) << '\n'
-        << "    type: " << type_name(joint.type) << '\n'
+        << "    type: " << joint_type_name(joint.type) << '\n'
         << "    parent: " << name(joint.parent) << '\n'
         << "    child: " << name(joint.child) << '\n';
     if (!joint.origin_m.isZero(0.0)) out << "    origin_m: " << vec(joint.origin_m) << '\n';
@@ -105,7 +87,7 @@ std::string model_to_yaml(const ModelSpec& spec, const std::string& header) {
     if (joint.limits) {
       out << "    limits_rad: [" << num(joint.limits->lower_rad) << ", " << num(joint.limits->upper_rad) << "]\n";
     }
-    if (!joint.coordinates.empty() && joint.coordinates != default_coordinates(joint)) {
+    if (!joint.coordinates.empty() && joint.coordinates != default_coordinate_names(joint)) {
       out << "    coordinates: [";
       for (std::size_t i = 0; i < joint.coordinates.size(); ++i) {
         out << (i ? ", " : "") << name(joint.coordinates[i]);

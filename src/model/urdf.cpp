@@ -7,13 +7,16 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "model/input_file.hpp"
+#include "model/joint_names.hpp"
 #include "model/xml_text.hpp"
 
 namespace bipedsim {
@@ -199,7 +203,18 @@ class Importer {
     }
   }
 
+  // Before urdfdom and the joint ordering (quadratic in the joints) see a runaway file: a model
+  // has at most kMaxModelEntries bodies, joints and points, and each point is a link and a joint.
+  void check_size() const {
+    if (link_order_.size() > 2 * kMaxModelEntries + 1 || joint_order_.size() > 2 * kMaxModelEntries) {
+      fail(robot_at_, fmt::format("the robot has {} links and {} joints, more than a model may have ({} bodies, "
+                                  "joints and points each)", link_order_.size(), joint_order_.size(),
+                                  kMaxModelEntries));
+    }
+  }
+
   void read_urdf() {
+    check_size();
     std::vector<std::string> errors;
     {
       const std::lock_guard<std::mutex> lock(urdfdom_mutex());
@@ -342,7 +357,7 @@ class Importer {
 
   void read_joints(ModelSpec& spec) {
     const auto root = urdf_->getRoot();
-    std::set<std::string> placed = {"world"};
+    std::set<std::string> placed = {"world", root->name};
     if (!root_is_world()) {
       // The root link is a body of its own: the floating base (or welded with fixed_base).
       std::string name = "base";
@@ -355,9 +370,6 @@ class Importer {
       base.actuated = false;
       base.where = link_at(root->name);
       spec.joints.push_back(base);
-      placed.insert(root->name);
-    } else {
-      placed.insert(root->name);
     }
     // The joints of bodies in file order, each after the joint placing its parent (bipedsim lists
     // joints from the root outward): a file already in that order keeps it.
@@ -557,12 +569,6 @@ constexpr double kDrawingDepth_m = 0.04;
 std::string xyz(const Vec2& p) { return exact_number(p.x()) + " 0 " + exact_number(p.y()); }
 std::string q(std::string_view text) { return "\"" + xml_escape(text) + "\""; }
 
-std::vector<std::string> default_coordinates(const Joint& joint) {
-  if (joint.type == JointType::revolute) return {joint.name};
-  if (joint.type == JointType::planar) return {joint.name + "_x", joint.name + "_z", joint.name + "_pitch"};
-  return {};
-}
-
 class Exporter {
  public:
   explicit Exporter(const Model& model) : spec_(model.spec()) {}
@@ -684,7 +690,7 @@ class Exporter {
     std::vector<std::string> body;
     for (const Joint& joint : spec_.joints) {
       const bool unactuated = joint.type == JointType::revolute && !joint.actuated;
-      const bool named = !joint.coordinates.empty() && joint.coordinates != default_coordinates(joint);
+      const bool named = !joint.coordinates.empty() && joint.coordinates != default_coordinate_names(joint);
       if (!unactuated && !named) continue;
       const std::string open = "<joint name=" + q(joint.name) + (unactuated ? " actuated=\"false\"" : "");
       if (!named) {
