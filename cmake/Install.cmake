@@ -62,7 +62,8 @@ install(FILES ${PROJECT_BINARY_DIR}/bipedsimConfig.cmake
 # The pkg-config file. Only a static library is installed, so the dependencies go in Requires
 # and Libs (not .private): `pkg-config --libs bipedsim` links without --static. Debian's
 # SUNDIALS and OpenMP have no .pc file: their flags are written in Libs.
-set(bipedsim_pc_requires "eigen3 >= 3.4, yaml-cpp, fmt, nlohmann_json, nlopt, cairo")
+set(bipedsim_pc_requires
+  "eigen3 >= 3.4, yaml-cpp, fmt, nlohmann_json, nlopt, cairo, urdfdom, tinyxml, console_bridge")
 if(BIPEDSIM_MPI)
   string(APPEND bipedsim_pc_requires ", mpi-cxx")
 endif()
