@@ -10,9 +10,12 @@ set(seeds_scenario ${PROJECT_SOURCE_DIR}/examples/scenarios ${PROJECT_SOURCE_DIR
 set(seeds_trajectory ${PROJECT_SOURCE_DIR}/tests/data/trajectories/good
   ${PROJECT_SOURCE_DIR}/tests/data/trajectories/bad ${PROJECT_SOURCE_DIR}/examples/scenarios)
 set(seeds_set ${CMAKE_CURRENT_SOURCE_DIR}/seeds/set)
+# The examples exported by `bipedsim export urdf`, and the URDF test files (a ROS-style leg, bad
+# axes and joints, broken XML).
+set(seeds_urdf ${CMAKE_CURRENT_SOURCE_DIR}/seeds/urdf ${PROJECT_SOURCE_DIR}/tests/data/urdf)
 
 add_custom_target(fuzz_targets)
-foreach(target model scenario trajectory set)
+foreach(target model scenario trajectory set urdf)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bipedsim_lib)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
