@@ -397,6 +397,24 @@ TEST(UrdfImport, OutOfPlaneAndBrokenFilesNameTheJointLinkFileAndLine) {
               HasSubstr("<bipedsim>: unknown attribute 'g' (expected gravity_mps2)"));
 }
 
+TEST(UrdfImport, LoopsOfJointsAreErrorsNamingTheJoint) {
+  // urdfdom leaked every link of such a loop before refusing it (fuzz_urdf's find, kept in
+  // tests/fuzz/regressions/urdf/); the import refuses it first, at the joint.
+  const std::string body = R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)";
+  const auto joint = [](const std::string& name, const std::string& parent, const std::string& child) {
+    return "<joint name=\"" + name + "\" type=\"continuous\"><parent link=\"" + parent + "\"/><child link=\"" +
+           child + "\"/><axis xyz=\"0 1 0\"/></joint>\n";
+  };
+  const std::string links = "<robot name=\"r\">\n<link name=\"world\"/>\n<link name=\"a\">" + body +
+                            "</link>\n<link name=\"b\">" + body + "</link>\n";
+  EXPECT_THAT(import_error(links + joint("j", "world", "a") + joint("k", "b", "b") + "</robot>"),
+              HasSubstr("inline.urdf:6:1: joint 'k': its parent and child are the same link 'b'"));
+  EXPECT_THAT(import_error(links + joint("j", "world", "a") + joint("k", "world", "a") + "</robot>"),
+              HasSubstr("inline.urdf:6:1: joint 'k': link 'a' is already the child of joint 'j'"));
+  EXPECT_THAT(import_error(links + joint("j", "a", "b") + joint("k", "b", "a") + "</robot>"),
+              AllOf(HasSubstr("is on a loop of joints"), HasSubstr("expected a tree of links")));
+}
+
 TEST(UrdfImport, DeeplyNestedXmlIsRefusedBeforeParsing) {
   std::string text = "<robot name=\"r\">";
   for (int i = 0; i < 100000; ++i) text += "<a>";

@@ -213,8 +213,47 @@ class Importer {
     }
   }
 
+  // Each link has at most one parent joint and following parents never comes back: urdfdom links
+  // a child to its parent by shared pointers, so a loop (a joint whose child is its own parent,
+  // or two joints pointing at each other) leaked the whole cycle before it was refused (found by
+  // fuzz_urdf, docs/fuzzing.md); here it is an error naming the joint.
+  void check_tree() const {
+    struct Parent {
+      std::string link, joint;
+    };
+    std::map<std::string, Parent> parent_of;
+    const TiXmlElement* robot = document_.RootElement();
+    for (const TiXmlElement* e = robot->FirstChildElement("joint"); e != nullptr;
+         e = e->NextSiblingElement("joint")) {
+      const char* joint = e->Attribute("name");
+      const TiXmlElement* parent = e->FirstChildElement("parent");
+      const TiXmlElement* child = e->FirstChildElement("child");
+      const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+      const char* child_link = child ? child->Attribute("link") : nullptr;
+      if (joint == nullptr || parent_link == nullptr || child_link == nullptr) continue;  // urdfdom says it
+      if (std::string_view(parent_link) == child_link)
+        fail(at(*e), fmt::format("joint '{}': its parent and child are the same link '{}' (expected a tree "
+                                 "of links)", joint, child_link));
+      const auto [it, fresh] = parent_of.emplace(child_link, Parent{parent_link, joint});
+      if (!fresh)
+        fail(at(*e), fmt::format("joint '{}': link '{}' is already the child of joint '{}' (expected a tree "
+                                 "of links: one parent joint a link)", joint, child_link, it->second.joint));
+    }
+    // Up from every link: more steps than joints means a loop.
+    for (const auto& [start, first] : parent_of) {
+      std::string link = start;
+      for (std::size_t steps = 0; parent_of.count(link) != 0; ++steps) {
+        if (steps > parent_of.size())
+          fail(joint_at(first.joint), fmt::format("joint '{}' is on a loop of joints (link '{}' is its own "
+                                                  "ancestor; expected a tree of links)", first.joint, start));
+        link = parent_of.at(link).link;
+      }
+    }
+  }
+
   void read_urdf() {
     check_size();
+    check_tree();
     std::vector<std::string> errors;
     {
       const std::lock_guard<std::mutex> lock(urdfdom_mutex());
