@@ -698,6 +698,39 @@ FrictionAutoResult auto_tune_friction(const FrictionRig& rig, const FrictionRequ
   return out;
 }
 
+namespace {
+
+template <class Rig, class Result, class Req, class AutoTune, class Run>
+RigRun<Rig, Result> run_or_tune_with(const Rig& rig, const Req& req,
+                                     const std::optional<AutoTuneOptions>& tune,
+                                     AutoTune auto_tune, Run run) {
+  if (!tune) return {rig, run(rig), std::nullopt};
+  auto tuned = auto_tune(rig, req, *tune);
+  return {std::move(tuned.rig), std::move(tuned.result), std::move(tuned.report)};
+}
+
+}  // namespace
+
+RigRun<ServoRig, ServoRigResult> run_or_tune(const ServoRig& rig, const ServoRequirements& req,
+                                             const std::optional<AutoTuneOptions>& tune) {
+  return run_or_tune_with<ServoRig, ServoRigResult>(rig, req, tune, auto_tune_servo,
+                                                    run_servo_rig);
+}
+
+RigRun<GroundRig, GroundRigResult> run_or_tune(const GroundRig& rig,
+                                               const GroundRequirements& req,
+                                               const std::optional<AutoTuneOptions>& tune) {
+  return run_or_tune_with<GroundRig, GroundRigResult>(rig, req, tune, auto_tune_ground,
+                                                      run_ground_rig);
+}
+
+RigRun<FrictionRig, FrictionRigResult> run_or_tune(const FrictionRig& rig,
+                                                   const FrictionRequirements& req,
+                                                   const std::optional<AutoTuneOptions>& tune) {
+  return run_or_tune_with<FrictionRig, FrictionRigResult>(rig, req, tune, auto_tune_friction,
+                                                          run_friction_rig);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Frequency response
 

@@ -212,6 +212,24 @@ GroundAutoResult auto_tune_ground(const GroundRig& rig, const GroundRequirements
 FrictionAutoResult auto_tune_friction(const FrictionRig& rig, const FrictionRequirements& req,
                                       const AutoTuneOptions& options = {});
 
+/// A rig run as its user asked (`bipedsim tune RIG [--auto]`, Python's tune_*): with `tune`,
+/// tuned to the requirements first (`rig` then holds the gains found, `report` says how);
+/// without, run with the rig's own gains (`report` empty).
+template <class Rig, class Result>
+struct RigRun {
+  Rig rig;
+  Result result;
+  std::optional<AutoTuneReport> report;
+};
+RigRun<ServoRig, ServoRigResult> run_or_tune(const ServoRig& rig, const ServoRequirements& req,
+                                             const std::optional<AutoTuneOptions>& tune);
+RigRun<GroundRig, GroundRigResult> run_or_tune(const GroundRig& rig,
+                                               const GroundRequirements& req,
+                                               const std::optional<AutoTuneOptions>& tune);
+RigRun<FrictionRig, FrictionRigResult> run_or_tune(const FrictionRig& rig,
+                                                   const FrictionRequirements& req,
+                                                   const std::optional<AutoTuneOptions>& tune);
+
 // ---------------------------------------------------------------------------------------------
 // Frequency response
 

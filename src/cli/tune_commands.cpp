@@ -69,6 +69,9 @@ RigIntegration resolve(const IntegrationOptions& o) {
 struct AutoOptions {
   bool enabled = false;
   AutoTuneOptions tune;
+  std::optional<AutoTuneOptions> requested() const {
+    return enabled ? std::optional(tune) : std::nullopt;
+  }
 };
 
 void add_auto_options(CLI::App* sub, AutoOptions& a, const std::string& cost) {
@@ -196,16 +199,10 @@ int run_servo(ServoArgs& a) {
   if (a.o_sse->count() > 0) req.max_steady_state_error_rad = a.max_sse;
   if (a.o_torque->count() > 0) req.max_torque_Nm = a.max_torque;
 
-  std::optional<AutoTuneReport> report;
-  ServoRigResult result;
-  if (a.automatic.enabled) {
-    ServoAutoResult r = auto_tune_servo(rig, req, a.automatic.tune);
-    report = r.report;
-    rig = r.rig;
-    result = std::move(r.result);
-  } else {
-    result = run_servo_rig(rig);
-  }
+  const auto run = run_or_tune(rig, req, a.automatic.requested());
+  rig = run.rig;
+  const ServoRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   const FrequencyResponse freq = servo_frequency_response(rig);
   const auto checks = check(result, req);
   const bool json = a.output.json;
@@ -323,16 +320,10 @@ int run_ground(GroundArgs& a) {
     req = GroundRequirements::paper();
   }
 
-  std::optional<AutoTuneReport> report;
-  GroundRigResult result;
-  if (a.automatic.enabled) {
-    GroundAutoResult r = auto_tune_ground(rig, req, a.automatic.tune);
-    report = r.report;
-    rig = r.rig;
-    result = std::move(r.result);
-  } else {
-    result = run_ground_rig(rig);
-  }
+  const auto run = run_or_tune(rig, req, a.automatic.requested());
+  rig = run.rig;
+  const GroundRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   const auto checks = check(result, req);
   const bool json = a.output.json;
   if (json) {
@@ -427,16 +418,10 @@ int run_friction(FrictionArgs& a) {
     req = FrictionRequirements::paper();
   }
 
-  std::optional<AutoTuneReport> report;
-  FrictionRigResult result;
-  if (a.automatic.enabled) {
-    FrictionAutoResult r = auto_tune_friction(rig, req, a.automatic.tune);
-    report = r.report;
-    rig = r.rig;
-    result = std::move(r.result);
-  } else {
-    result = run_friction_rig(rig);
-  }
+  const auto run = run_or_tune(rig, req, a.automatic.requested());
+  rig = run.rig;
+  const FrictionRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   const auto checks = check(result, req);
   const bool json = a.output.json;
   if (json) {

@@ -36,6 +36,9 @@ void take_integration(Keywords& k, RigIntegration& sim) {
 struct AutoKeywords {
   bool enabled = false;
   AutoTuneOptions tune;
+  std::optional<AutoTuneOptions> requested() const {
+    return enabled ? std::optional(tune) : std::nullopt;
+  }
 };
 
 AutoKeywords take_auto(Keywords& k) {
@@ -75,19 +78,14 @@ py::dict tune_servo(const py::kwargs& kwargs) {
   rig.stepinfo.rise_low = low;
   rig.stepinfo.rise_high = high;
 
-  std::optional<AutoTuneReport> report;
-  ServoRigResult result;
+  RigRun<ServoRig, ServoRigResult> run;
   {
     py::gil_scoped_release release;
-    if (automatic.enabled) {
-      ServoAutoResult r = auto_tune_servo(rig, req, automatic.tune);
-      report = r.report;
-      rig = r.rig;
-      result = std::move(r.result);
-    } else {
-      result = run_servo_rig(rig);
-    }
+    run = run_or_tune(rig, req, automatic.requested());
   }
+  rig = run.rig;
+  const ServoRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   const FrequencyResponse freq = servo_frequency_response(rig);
   Json j = servo_json(rig, result, req);
   j["frequency_response"] = to_json(freq);
@@ -118,19 +116,14 @@ py::dict tune_ground(const py::kwargs& kwargs) {
   const AutoKeywords automatic = take_auto(k);
   k.finish();
 
-  std::optional<AutoTuneReport> report;
-  GroundRigResult result;
+  RigRun<GroundRig, GroundRigResult> run;
   {
     py::gil_scoped_release release;
-    if (automatic.enabled) {
-      GroundAutoResult r = auto_tune_ground(rig, req, automatic.tune);
-      report = r.report;
-      rig = r.rig;
-      result = std::move(r.result);
-    } else {
-      result = run_ground_rig(rig);
-    }
+    run = run_or_tune(rig, req, automatic.requested());
   }
+  rig = run.rig;
+  const GroundRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   Json j = ground_json(rig, result, req);
   if (report) j["auto"] = to_json(*report);
   py::dict d = as_dict(j);
@@ -158,19 +151,14 @@ py::dict tune_friction(const py::kwargs& kwargs) {
   const AutoKeywords automatic = take_auto(k);
   k.finish();
 
-  std::optional<AutoTuneReport> report;
-  FrictionRigResult result;
+  RigRun<FrictionRig, FrictionRigResult> run;
   {
     py::gil_scoped_release release;
-    if (automatic.enabled) {
-      FrictionAutoResult r = auto_tune_friction(rig, req, automatic.tune);
-      report = r.report;
-      rig = r.rig;
-      result = std::move(r.result);
-    } else {
-      result = run_friction_rig(rig);
-    }
+    run = run_or_tune(rig, req, automatic.requested());
   }
+  rig = run.rig;
+  const FrictionRigResult& result = run.result;
+  const std::optional<AutoTuneReport>& report = run.report;
   Json j = friction_json(rig, result, req);
   if (report) j["auto"] = to_json(*report);
   py::dict d = as_dict(j);
