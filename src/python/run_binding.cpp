@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <future>
 #include <optional>
 #include <string>
@@ -63,12 +62,6 @@ class TemporaryFolder {
   std::filesystem::path path_;
 };
 
-Json read_json_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(SourceLocation{path.string(), 0, 0}, "cannot read the run's summary");
-  return Json::parse(in);
-}
-
 // Runs on a second thread while this one, holding the GIL between waits, watches for Ctrl-C:
 // Python's SIGINT handler only sets a flag that PyErr_CheckSignals reads. On KeyboardInterrupt
 // the run stops at its next sample as `bipedsim run` does on SIGINT (files kept in out=), then
@@ -108,7 +101,7 @@ RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool f
   }
   const RunResult result = run_watching_signals(scenario, dir, handle.overrides);
   const CsvTable log = read_csv_table(result.log_path);
-  const Json summary = read_json_file(result.summary_path);
+  const Json summary = read_run_summary(result.summary_path);
   RunOutput output;
   output.scenario = scenario.name;
   output.columns = log.columns;

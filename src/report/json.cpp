@@ -1,5 +1,8 @@
 #include "report/json.hpp"
 
+#include <fstream>
+
+#include "model/input_error.hpp"
 #include "report/csv.hpp"
 
 namespace bipedsim {
@@ -22,6 +25,18 @@ Json to_json(const MatX& m) {
 
 void write_json_file(const std::filesystem::path& path, const Json& value) {
   write_file_atomically(path, value.dump(2) + "\n");
+}
+
+Json read_run_summary(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(SourceLocation{path.string(), 0, 0},
+                     "cannot read the run's summary (is this a folder written by bipedsim run?)");
+  try {
+    return Json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(SourceLocation{path.string(), 0, 0}, std::string("not valid JSON: ") + e.what());
+  }
 }
 
 }  // namespace bipedsim

@@ -21,4 +21,8 @@ Json to_json(const MatX& m);
 /// Writes `value` (indented, newline at the end) to `path` via a temporary name and a rename.
 void write_json_file(const std::filesystem::path& path, const Json& value);
 
+/// A run folder's summary.json. Throws InputError naming the file when it cannot be read or is
+/// not JSON.
+Json read_run_summary(const std::filesystem::path& path);
+
 }  // namespace bipedsim

@@ -22,18 +22,6 @@ void save_model_copy(const std::filesystem::path& model_file, const std::filesys
 
 namespace {
 
-Json read_summary(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(SourceLocation{path.string(), 0, 0},
-                     "cannot read the run's summary (is this a folder written by bipedsim run?)");
-  try {
-    return Json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(SourceLocation{path.string(), 0, 0}, std::string("not valid JSON: ") + e.what());
-  }
-}
-
 // The model of a run: its copy in the folder, else the file summary.json names (as it was
 // written, then relative to the folder).
 Model load_run_model(const std::filesystem::path& dir, const Json& summary) {
@@ -52,7 +40,7 @@ Model load_run_model(const std::filesystem::path& dir, const Json& summary) {
 ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions& options,
                            ProgressBar* progress) {
   validate(options.animation);
-  const Json summary = read_summary(dir / "summary.json");
+  const Json summary = read_run_summary(dir / "summary.json");
   const Model model = load_run_model(dir, summary);
   CsvTable table = read_csv_table(dir / "log.csv");
   const std::vector<std::string> columns = table.columns;
