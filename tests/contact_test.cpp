@@ -92,6 +92,30 @@ TEST(GroundDrop, FixedStepLocatesTouchdownWithinTheStep) {
   }
 }
 
+TEST(GroundContact, LiftoffWaitsForTheHysteresisBand) {
+  // A point touches down when its height crosses 0 downward but lifts off only once it is
+  // kLiftoffHeight_m (0.1 µm) above the ground: a toe resting within round-off of the ground
+  // must not chatter. The guard is the height, less the band while in contact.
+  RobotSetup setup;
+  setup.model = block_model();
+  RobotSystem system(setup);
+  VecX q = VecX::Zero(3), qd = VecX::Zero(3);
+  SimState state = system.initial_state(0.0, q, qd);  // standing at z = 0: in contact
+  ASSERT_EQ(system.guard_direction(0, state), +1);    // what matters now is a liftoff
+  std::vector<double> g(1);
+  for (const double z : {0.0, 0.5 * kLiftoffHeight_m, 2.0 * kLiftoffHeight_m}) {
+    state.q[1] = z;
+    system.guards(state, g);
+    EXPECT_DOUBLE_EQ(g[0], z - kLiftoffHeight_m) << "in contact at z = " << z;
+  }
+  // Out of contact the guard is the plain height: a touchdown at zero.
+  q[1] = 0.5 * kLiftoffHeight_m;
+  SimState above = system.initial_state(0.0, q, qd);
+  ASSERT_EQ(system.guard_direction(0, above), -1);
+  system.guards(above, g);
+  EXPECT_DOUBLE_EQ(g[0], 0.5 * kLiftoffHeight_m);
+}
+
 struct PushRun {
   double max_slide = 0.0, final_x = 0.0;
   SimResult result;

@@ -10,10 +10,13 @@
 #include <string>
 
 #include "dynamics/dynamics.hpp"
+#include "model/model.hpp"
 #include "report/csv.hpp"
+#include "scenario/robot_system.hpp"
 #include "scenario/runner.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/walk.hpp"
+#include "sim/simulate.hpp"
 
 namespace bipedsim {
 namespace {
@@ -152,6 +155,63 @@ TEST(PaperWalk, FixedStepAndNoPullGroundAgreeWithTheDefault) {
   EXPECT_NEAR(rk4.walk->distance_m, base.walk->distance_m, 0.01);
   EXPECT_EQ(no_pull.walk->steps, base.walk->steps);
   EXPECT_NEAR(no_pull.walk->distance_m, base.walk->distance_m, 0.15 * base.walk->distance_m);
+}
+
+// The joint angles of one run of the paper's walk at its output samples, by time (simulate()
+// alone, no files).
+struct WalkSamples {
+  std::vector<double> time_s;
+  std::vector<VecX> q;
+  SimResult result;
+};
+
+WalkSamples walk_samples(const std::string& integrator) {
+  const Scenario s = load_scenario(kPaperWalk, {{"integrator", integrator}});
+  RobotSystem system(s.setup);
+  SimState state = system.initial_state(s.initial.time_s, s.initial.q, s.initial.qd);
+  WalkSamples w;
+  w.result = simulate(system, state, s.options, [&](const SimState& x) {
+    w.time_s.push_back(x.time_s);
+    w.q.push_back(x.q);
+  });
+  return w;
+}
+
+// max |q - q_reference| over the actuated joints and the samples both runs have.
+double max_joint_difference(const Model& model, const WalkSamples& run, const WalkSamples& ref) {
+  double worst = 0.0;
+  std::size_t r = 0;
+  for (std::size_t k = 0; k < run.time_s.size(); ++k) {
+    while (r < ref.time_s.size() && ref.time_s[r] < run.time_s[k] - 1e-9) ++r;
+    if (r == ref.time_s.size() || std::abs(ref.time_s[r] - run.time_s[k]) > 1e-9) continue;
+    for (int c : model.actuated_coordinates())
+      worst = std::max(worst, std::abs(run.q[k][c] - ref.q[r][c]));
+  }
+  return worst;
+}
+
+// Accuracy on the whole walk (issue 7, item 2), against CVODE at rtol 1e-9 (which agrees with
+// rtol 1e-10 to 1.5e-9 rad, measured): the scenario's default CVODE (rtol 1e-6) within 1e-4 rad
+// (measured 2.9e-6) and rosenbrock2 with the README's error control within the issue's 1e-3 rad
+// (measured 4.0e-4). The walk is determined this well only because a point lifts off 0.1 µm above
+// the ground, not at it (kLiftoffHeight_m): before that band a toe chattered on round-off, and
+// CVODE at rtol 1e-6 took other branches than the reference, 9.8e-4 rad away.
+TEST(PaperWalk, IntegratorsAgreeWithTheReference) {
+  const Model model = load_model(kRoot / "examples" / "models" / "paper_biped.yaml");
+  const WalkSamples reference = walk_samples("{type: cvode, rtol: 1.0e-9, atol: 1.0e-12}");
+  const WalkSamples cvode = walk_samples("{type: cvode, rtol: 1.0e-6, atol: 1.0e-9}");
+  const WalkSamples rosenbrock =
+      walk_samples("{type: rosenbrock2, dt_s: 2.0e-3, rtol: 0.1, atol: 0.01}");
+  for (const WalkSamples* w : {&reference, &cvode, &rosenbrock})
+    ASSERT_TRUE(w->result.completed) << w->result.message;
+  const double cvode_error = max_joint_difference(model, cvode, reference);
+  const double rosenbrock_error = max_joint_difference(model, rosenbrock, reference);
+  std::printf("max joint difference from cvode rtol 1e-9: cvode rtol 1e-6 %.2e rad (%lld events), "
+              "rosenbrock2 %.2e rad (%lld events; reference %lld)\n",
+              cvode_error, cvode.result.guard_events, rosenbrock_error,
+              rosenbrock.result.guard_events, reference.result.guard_events);
+  EXPECT_LT(cvode_error, 1e-4);
+  EXPECT_LT(rosenbrock_error, 1e-3);
 }
 
 }  // namespace

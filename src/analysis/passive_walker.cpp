@@ -264,11 +264,11 @@ class CompliantWalkerSystem final : public System {
   void guards(const SimState& state, std::span<double> g) override {
     forward_kinematics(model_, state.q, state.qd, data_);
     for (int p = 0; p < offsets_.points; ++p)
-      g[p] = contact_point_height_m(layout_, settings_.plane, data_, p);
+      g[p] = contact_guard_m(layout_, offsets_, settings_.plane, state.mode, data_, p);
     const Vec2 a = point_position(data_, legs_.foot_a.link, legs_.foot_a.position_m);
     const Vec2 b = point_position(data_, legs_.foot_b.link, legs_.foot_b.position_m);
     g[ahead_guard()] = settings_.plane.along_m(b - a);
-    g[rise_guard()] = g[point_b_];
+    g[rise_guard()] = contact_point_height_m(layout_, settings_.plane, data_, point_b_);
     g[settle_guard()] = settling(data_);
   }
   int guard_direction(int guard, const SimState& state) const override {

@@ -231,6 +231,13 @@ void add_contact_jacobian(const Model& model, const ContactLayout& layout,
   }
 }
 
+double contact_guard_m(const ContactLayout& layout, const ContactStateLayout& offsets,
+                       const GroundPlane& plane, const ModeFlags& mode, const DynamicsData& data,
+                       int contact_point) {
+  const double height = contact_point_height_m(layout, plane, data, contact_point);
+  return mode[offsets.in_contact(contact_point)] ? height - kLiftoffHeight_m : height;
+}
+
 int guard_direction(const ContactLayout& layout, const ContactStateLayout& offsets,
                     const ModeFlags& mode, int contact_point) {
   if (!mode[offsets.signal(layout.points[contact_point].foot)]) return 0;

@@ -148,8 +148,21 @@ void add_contact_jacobian(const Model& model, const ContactLayout& layout,
                           MatX& zdot_q, Eigen::Matrix<double, 2, Eigen::Dynamic>& jacobian_scratch,
                           VecX& direction_scratch);
 
-/// Guard of a contact point: its height above the ground plane. A point out of contact (signal on) touches down when its
-/// guard crosses zero downward; a point in contact lifts off when it crosses upward.
+/// A point in contact lifts off once it is this high above the ground, not at zero: a hysteresis
+/// band of 0.1 µm, below anything the ground model resolves (the paper's ground sinks 0.1 mm
+/// under the robot). Without it a toe grazing the ground chattered on the integrators' round-off:
+/// located just past its touchdown, the next step's error took it back above zero (the paper's
+/// walk had 660 contact events with rosenbrock2, ~250 with the band; CVODE at rtol 1e-12 counted
+/// 938 touchdowns of one toe). The force law is unchanged: in contact between 0 and the band the
+/// paper's ground pulls with at most Kp · 0.1 µm (0.18 N).
+inline constexpr double kLiftoffHeight_m = 1e-7;
+
+/// Guard of a contact point: its height above the ground plane, less kLiftoffHeight_m while it is
+/// in contact. A point out of contact (signal on) touches down when its guard crosses zero
+/// downward; a point in contact lifts off when it crosses upward.
+double contact_guard_m(const ContactLayout& layout, const ContactStateLayout& offsets,
+                       const GroundPlane& plane, const ModeFlags& mode, const DynamicsData& data,
+                       int contact_point);
 /// Direction of the crossing that matters now: -1 down, +1 up, 0 none (signal off).
 int guard_direction(const ContactLayout& layout, const ContactStateLayout& offsets,
                     const ModeFlags& mode, int contact_point);

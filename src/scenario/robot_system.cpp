@@ -134,7 +134,7 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
 void RobotSystem::guards(const SimState& state, std::span<double> g) {
   forward_kinematics(*setup_.model, state.q, VecX(), data_);
   for (int p = 0; p < contact_state_.points; ++p)
-    g[p] = contact_point_height_m(layout_, setup_.contact.plane, data_, p);
+    g[p] = contact_guard_m(layout_, contact_state_, setup_.contact.plane, state.mode, data_, p);
 }
 
 int RobotSystem::guard_direction(int guard, const SimState& state) const {
