@@ -179,6 +179,7 @@ class FixedStepper {
   std::string advance(SimState& state, double t_target, double dt) {
     int events = 0;
     if (proposal_ <= 0.0) proposal_ = dt;
+    integrator_.renew_linearisation();
     const double t_begin = state.time_s;
     while (true) {
       events += keeper_.apply_violated(state);
@@ -291,7 +292,8 @@ class FixedStepper {
   // guard's own round-off is near that, and asking for more only spins (a grazing foot made
   // 50 iterations an event before this second test). The first trial is where the guard crosses
   // on the Hermite curve of the step (interpolated_crossing), which leaves two or three
-  // re-integrations to do. Leaves `state` at b and returns b.
+  // re-integrations to do. `state` comes in at b (the step's end, or the crossing located before
+  // in this step); leaves it at the returned b.
   double refine(int guard, int d, double b, SimState& state) {
     // The regula falsi aims at the middle of the accepted band (0, kLocateResidual] of u, so that
     // a trial landing near the root from either side can end it.
@@ -303,7 +305,7 @@ class FixedStepper {
       return d * keeper_.values(s)[guard] - kGuardTolerance;
     };
     const double wa = d * g0_[guard] - kGuardTolerance - kAim;  // w = u - kAim: < 0 at a, > 0 at b
-    double u = excess_at(b, state);
+    double u = d * keeper_.values(state)[guard] - kGuardTolerance;
     if (u <= kLocateResidual) return b;
     IllinoisBracket bracket{0.0, wa, b, u - kAim};
     const double first_guess = interpolated_crossing(guard, d, b, state, wa + kAim, u);
