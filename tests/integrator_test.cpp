@@ -87,6 +87,96 @@ TEST(Rosenbrock2, StaysStableAndDampsFarBeyondTheExplicitLimit) {
   EXPECT_FALSE(std::abs(rk4.q[0]) < 1.0);  // grown without bound (or no longer finite)
 }
 
+/// m x'' = -K x for two coordinates with any 2 x 2 K (its analytic Jacobian given): a
+/// non-symmetric K is a circulatory force, an indefinite one an unstable spring. Counts the
+/// Jacobians asked for.
+class TwoSprings final : public System {
+ public:
+  TwoSprings(double m, const Eigen::Matrix2d& k) : m_(m), k_(k) {}
+  int nq() const override { return 2; }
+  void derivatives(double, const SimState& s, VecX& qdd, VecX&) override {
+    qdd = -(k_ * s.q) / m_;
+  }
+  bool stiff_jacobian(double, const SimState&, StiffJacobian& j) override {
+    ++jacobians;
+    j.mass = m_ * MatX::Identity(2, 2);
+    j.tau_q = -k_;
+    return true;
+  }
+  long jacobians = 0;
+
+ private:
+  double m_;
+  Eigen::Matrix2d k_;
+};
+
+TEST(Rosenbrock2, OneStepIsROS2WhateverTheReducedMatrix) {
+  // The step solves M - g² Kq (g = γ h). Symmetric positive definite (a spring) it is solved by
+  // Cholesky; with a circulatory force (K non-symmetric) or an unstable spring stiff enough that
+  // M - g² Kq is indefinite at this step, Cholesky does not apply and LU does. Either way the
+  // step must be ROS2's formula on x = (q, qd), x' = A x: W = I - γ h A, W k1 = A x,
+  // W k2 = A (x + h k1) - 2 k1, x+ = x + h (3/2 k1 + 1/2 k2), computed here with a full-pivot LU
+  // of the 4 x 4 W. Agreement to 1e-12 relative is round-off; a Cholesky that read one triangle of
+  // the non-symmetric matrix would be off by ~1e-2.
+  const double m = 2.0, h = 0.01, gamma = 1.0 - 1.0 / std::sqrt(2.0);
+  Eigen::Matrix2d spring, circulatory, unstable;
+  spring << 50.0, 10.0, 10.0, 30.0;
+  circulatory << 5e3, 2.5e3, -2.5e3, 3e3;
+  unstable << -1e6, 0.0, 0.0, 30.0;  // 2 - g²·1e6 < 0 for g = 0.0029
+  for (const auto& [name, k] : {std::pair{"spring", spring}, std::pair{"circulatory", circulatory},
+                                std::pair{"unstable", unstable}}) {
+    TwoSprings system(m, k);
+    SimState s(2, 0);
+    s.q << 1.0, 0.5;
+    s.qd << -0.3, 0.2;
+    Eigen::Vector4d x;
+    x << s.q, s.qd;
+    FixedStepIntegrator integrator(IntegratorKind::rosenbrock2, 2, 0);
+    integrator.step(system, s, h);
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+    a.topRightCorner<2, 2>().setIdentity();
+    a.bottomLeftCorner<2, 2>() = -k / m;
+    const Eigen::Matrix4d w = Eigen::Matrix4d::Identity() - gamma * h * a;
+    const Eigen::FullPivLU<Eigen::Matrix4d> lu(w);
+    const Eigen::Vector4d k1 = lu.solve(a * x);
+    const Eigen::Vector4d k2 = lu.solve(a * (x + h * k1) - 2.0 * k1);
+    const Eigen::Vector4d expected = x + h * (1.5 * k1 + 0.5 * k2);
+    Eigen::Vector4d got;
+    got << s.q, s.qd;
+    EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm()) << name;
+  }
+}
+
+TEST(Rosenbrock2, KeepsOneLinearisationThroughAGridStepsSubsteps) {
+  // With error control a grid step is split into substeps; being a W-method, rosenbrock2 keeps
+  // the linearisation made at the grid step's start for all of them (no contact set changes in
+  // this system). So a run asks for exactly one Jacobian a grid step however many substeps it
+  // takes, and is still accurate to its tolerance's order.
+  Eigen::Matrix2d k;
+  k << 50.0, 25.0, -25.0, 30.0;
+  TwoSprings system(2.0, k);
+  SimState s(2, 0);
+  s.q << 1.0, 0.5;
+  SimOptions o;
+  o.integrator = IntegratorKind::rosenbrock2;
+  o.dt_s = 0.1;  // 10 grid steps of 0.1 s, each far too long for 1e-6
+  o.duration_s = 1.0;
+  o.output_rate_hz = 10.0;
+  o.error_control = ErrorControl{1e-6, 1e-8};
+  const SimResult r = simulate(system, s, o, {});
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_EQ(system.jacobians, 10);
+  // Against RK4 at 1e-5 (exact here): the local tolerance 1e-6 over ~10² substeps.
+  TwoSprings exact_system(2.0, k);
+  SimState exact(2, 0);
+  exact.q << 1.0, 0.5;
+  FixedStepIntegrator rk4(IntegratorKind::rk4, 2, 0);
+  for (int i = 0; i < 100000; ++i) rk4.step(exact_system, exact, 1e-5);
+  EXPECT_LT((s.q - exact.q).norm(), 1e-4);
+  std::printf("10 grid steps: %ld Jacobians, error %.2e\n", system.jacobians,
+              (s.q - exact.q).norm());
+}
+
 // The paper's biped standing in the ground at a state where every PID is busy.
 struct BusyStand {
   std::unique_ptr<RobotSystem> system;

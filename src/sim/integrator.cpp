@@ -40,6 +40,7 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
   jacobian_ = StiffJacobian(nq, nz);
   reduced_ = MatX::Zero(nq, nq);
   coupling_ = MatX::Zero(nz, nq);
+  cholesky_ = Eigen::LLT<MatX>(nq);
   lu_ = Eigen::PartialPivLU<MatX>(nq);
   for (VecX* v : {&k1q_, &k1v_, &k2q_, &k2v_, &rhs_}) *v = VecX::Zero(nq);
   for (VecX* v : {&k1z_, &k2z_, &w_}) *v = VecX::Zero(nz);
@@ -124,9 +125,15 @@ constexpr double kRos2Gamma = 0.29289321881345247560;
 
 void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   // Locating an event and retrying a rejected substep step again from the same state: its
-  // linearisation is the one already made.
+  // linearisation is the one already made. A later substep of the same grid step keeps it too
+  // (a W-method's order holds for any matrix), unless an event changed the contact set, whose
+  // forces are the stiff ones.
   if (same_state(state, linearised_at_)) return;
+  if (linearisation_current_ && state.mode == linearised_at_.mode &&
+      state.time_s >= linearised_at_.time_s)
+    return;
   copy_state(state, linearised_at_);
+  linearisation_current_ = true;
   if (system.stiff_jacobian(state.time_s, state, jacobian_)) return;
   // No analytic Jacobian: difference derivatives(), with M = I so that "τ" is qdd itself.
   // The ż columns of z are left out as the contract of StiffJacobian says.
@@ -146,6 +153,15 @@ void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   for (int j = 0; j < nq; ++j) column(stage_.q[j], jacobian_.tau_q, &jacobian_.zdot_q, j);
   for (int j = 0; j < nq; ++j) column(stage_.qd[j], jacobian_.tau_v, &jacobian_.zdot_v, j);
   for (int j = 0; j < nz; ++j) column(stage_.z[j], jacobian_.tau_z, nullptr, j);
+  copy_state(state, rates_at_);  // a1_, zd1_ hold f(state)
+}
+
+void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
+  // Event location re-integrates from one state several times, a rejected substep retries from
+  // it: the rates there are the ones already computed.
+  if (same_state(state, rates_at_)) return;
+  system.derivatives(state.time_s, state, a1_, zd1_);
+  copy_state(state, rates_at_);
 }
 
 // W = I - g J with J = [[0, I, 0], [M⁻¹Kq, M⁻¹Kv, M⁻¹Kz], [Zq, Zv, 0]]. Its three block rows,
@@ -163,7 +179,15 @@ void FixedStepIntegrator::factorise(double g) {
     for (Eigen::Index c = 0; c < reduced_.cols(); ++c)
       if (coupling_(k, c) != 0.0) reduced_.col(c) -= (g * coupling_(k, c)) * j.tau_z.col(k);
   }
-  lu_.compute(reduced_);
+  // Cholesky reads one triangle: only for a matrix symmetric to round-off, and only when it
+  // succeeds (positive definite); a system with other forces gets LU.
+  const double scale = reduced_.cwiseAbs().maxCoeff();
+  use_cholesky_ = false;
+  if ((reduced_ - reduced_.transpose()).cwiseAbs().maxCoeff() <= 1e-13 * scale) {
+    cholesky_.compute(reduced_);
+    use_cholesky_ = cholesky_.info() == Eigen::Success;
+  }
+  if (!use_cholesky_) lu_.compute(reduced_);
 }
 
 void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz,
@@ -174,7 +198,10 @@ void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, 
   rhs_.noalias() = j.mass * rv;
   rhs_.noalias() += g * (j.tau_q * rq);
   rhs_.noalias() += g * (j.tau_z * w_);
-  kv = lu_.solve(rhs_);
+  if (use_cholesky_)
+    kv = cholesky_.solve(rhs_);
+  else
+    kv = lu_.solve(rhs_);
   kq = rq + g * kv;
   kz = w_;
   kz.noalias() += coupling_ * kv;
@@ -189,7 +216,7 @@ double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, dou
   linearise(system, state);
   factorise(g);
 
-  system.derivatives(t, state, a1_, zd1_);
+  rates_at(system, state);
   solve_stage(g, state.qd, a1_, zd1_, k1q_, k1v_, k1z_);
 
   stage_.time_s = t + dt;

@@ -9,10 +9,15 @@
 // L-stable. γ = 1 - 1/√2: its error constant is 34 times smaller than that of γ = 1 + 1/√2.
 // J comes from System::stiff_jacobian (the analytic derivatives of the contact and servo
 // forces); the step's linear system is reduced to the nq velocity increments, so it costs one
-// nq x nq LU (9 x 9 for the paper's biped).
+// nq x nq factorisation (9 x 9 for the paper's biped: Cholesky, the reduced matrix being
+// symmetric positive definite for a mass matrix plus stabilising gains; LU otherwise).
+// Being a W-method, it may keep a linearisation while the contact mode holds: the substeps,
+// event re-integrations and retries of one grid step share the one made at the step's start
+// (see renew_linearisation).
 #include <string>
 #include <string_view>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "sim/system.hpp"
@@ -51,6 +56,10 @@ class FixedStepIntegrator {
   /// The same step, and its estimated local error relative to the control's tolerances (a step
   /// is good when it is <= 1). Only rosenbrock2 estimates; the others return 0.
   double step_estimated(System& system, SimState& state, double dt, const ErrorControl& control);
+  /// rosenbrock2: linearise afresh at the next step's state. Until the next call, later steps
+  /// keep that linearisation while their mode (the contact set) is the same and their time is
+  /// not before it: the run loop calls this at every grid step's start.
+  void renew_linearisation() { linearisation_current_ = false; }
 
  private:
   void step_euler(System& system, SimState& state, double dt);
@@ -58,6 +67,8 @@ class FixedStepIntegrator {
   double step_rosenbrock(System& system, SimState& state, double dt, const ErrorControl* control);
   /// Fills jacobian_ at `state`: the system's analytic one, else by differencing derivatives().
   void linearise(System& system, const SimState& state);
+  /// The stage-1 rates f(state) into a1_, zd1_, unless they are those of the last call's state.
+  void rates_at(System& system, const SimState& state);
   /// Factorises the reduced matrix of W = I - g J (g = γ h) for the current jacobian_.
   void factorise(double g);
   /// Solves W (kq, kv, kz) = (rq, rv, rz) with the last factorisation.
@@ -73,8 +84,12 @@ class FixedStepIntegrator {
   // rosenbrock2: the linearisation, the reduced matrix and its LU, the stage increments.
   StiffJacobian jacobian_;
   SimState linearised_at_;  // the state jacobian_ belongs to (empty: none yet)
+  bool linearisation_current_ = false;  // jacobian_ may serve steps after linearised_at_
+  SimState rates_at_;  // the state a1_, zd1_ hold the rates of (empty: none yet)
   MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
+  Eigen::LLT<MatX> cholesky_;
   Eigen::PartialPivLU<MatX> lu_;
+  bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
   VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_, w_;
 };
 
