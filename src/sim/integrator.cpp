@@ -38,7 +38,7 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
       stage_(nq, nz) {
   if (kind != IntegratorKind::rosenbrock2) return;
   jacobian_ = StiffJacobian(nq, nz);
-  reduced_ = MatX::Zero(nq, nq);
+  reduced_ = stiffness2_ = stiffness3_ = MatX::Zero(nq, nq);
   coupling_ = MatX::Zero(nz, nq);
   cholesky_ = Eigen::LLT<MatX>(nq);
   lu_ = Eigen::PartialPivLU<MatX>(nq);
@@ -134,7 +134,10 @@ void FixedStepIntegrator::linearise(System& system, const SimState& state) {
     return;
   copy_state(state, linearised_at_);
   linearisation_current_ = true;
-  if (system.stiff_jacobian(state.time_s, state, jacobian_)) return;
+  if (system.stiff_jacobian(state.time_s, state, jacobian_)) {
+    prepare_reduction();
+    return;
+  }
   // No analytic Jacobian: difference derivatives(), with M = I so that "τ" is qdd itself.
   // The ż columns of z are left out as the contract of StiffJacobian says.
   const int nq = static_cast<int>(state.q.size()), nz = static_cast<int>(state.z.size());
@@ -154,6 +157,7 @@ void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   for (int j = 0; j < nq; ++j) column(stage_.qd[j], jacobian_.tau_v, &jacobian_.zdot_v, j);
   for (int j = 0; j < nz; ++j) column(stage_.z[j], jacobian_.tau_z, nullptr, j);
   copy_state(state, rates_at_);  // a1_, zd1_ hold f(state)
+  prepare_reduction();
 }
 
 void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
@@ -168,22 +172,34 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
 //   kq = rq + g kv,   M kv - g (Kq kq + Kv kv + Kz kz) = M rv,   kz = rz + g (Zq kq + Zv kv),
 // reduce to one nq x nq system in kv: with C = g (Zv + g Zq) and w = rz + g Zq rq,
 //   (M - g Kv - g² Kq - g Kz C) kv = M rv + g Kq rq + g Kz w,   kz = w + C kv.
-// Kz has a column per extra state and most are zero (a servo's integral acts on one joint, a
-// point out of contact on none): Kz C is summed over the nonzero columns only.
+// The matrix is a polynomial in g, M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq: its coefficients are
+// made once a linearisation (prepare_reduction), and each step's g only sums them.
+void FixedStepIntegrator::prepare_reduction() {
+  const StiffJacobian& j = jacobian_;
+  // Kz has a column per extra state and most are zero (a servo's integral acts on one joint, a
+  // point out of contact on none): the products are summed over its nonzero columns only.
+  stiffness2_ = j.tau_q;
+  stiffness3_.setZero();
+  for (Eigen::Index k = 0; k < j.tau_z.cols(); ++k) {
+    if (j.tau_z.col(k).isZero(0.0)) continue;
+    if (!j.zdot_v.row(k).isZero(0.0)) stiffness2_.noalias() += j.tau_z.col(k) * j.zdot_v.row(k);
+    if (!j.zdot_q.row(k).isZero(0.0)) stiffness3_.noalias() += j.tau_z.col(k) * j.zdot_q.row(k);
+  }
+  // Cholesky reads one triangle: only for a matrix symmetric to round-off (the mass matrix plus
+  // the servos' and the ground's gains are), and only where it succeeds (positive definite).
+  auto symmetric = [](const MatX& m) {
+    return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-13 * m.cwiseAbs().maxCoeff();
+  };
+  symmetric_ = symmetric(j.mass) && symmetric(j.tau_v) && symmetric(stiffness2_) &&
+               symmetric(stiffness3_);
+}
+
 void FixedStepIntegrator::factorise(double g) {
   const StiffJacobian& j = jacobian_;
   coupling_ = g * (j.zdot_v + g * j.zdot_q);
-  reduced_ = j.mass - g * j.tau_v - (g * g) * j.tau_q;
-  for (Eigen::Index k = 0; k < j.tau_z.cols(); ++k) {
-    if (j.tau_z.col(k).isZero(0.0)) continue;
-    for (Eigen::Index c = 0; c < reduced_.cols(); ++c)
-      if (coupling_(k, c) != 0.0) reduced_.col(c) -= (g * coupling_(k, c)) * j.tau_z.col(k);
-  }
-  // Cholesky reads one triangle: only for a matrix symmetric to round-off, and only when it
-  // succeeds (positive definite); a system with other forces gets LU.
-  const double scale = reduced_.cwiseAbs().maxCoeff();
+  reduced_ = j.mass - g * j.tau_v - (g * g) * (stiffness2_ + g * stiffness3_);
   use_cholesky_ = false;
-  if ((reduced_ - reduced_.transpose()).cwiseAbs().maxCoeff() <= 1e-13 * scale) {
+  if (symmetric_) {
     cholesky_.compute(reduced_);
     use_cholesky_ = cholesky_.info() == Eigen::Success;
   }

@@ -69,6 +69,8 @@ class FixedStepIntegrator {
   void linearise(System& system, const SimState& state);
   /// The stage-1 rates f(state) into a1_, zd1_, unless they are those of the last call's state.
   void rates_at(System& system, const SimState& state);
+  /// The g-independent parts of the reduced matrix for the current jacobian_.
+  void prepare_reduction();
   /// Factorises the reduced matrix of W = I - g J (g = γ h) for the current jacobian_.
   void factorise(double g);
   /// Solves W (kq, kv, kz) = (rq, rv, rz) with the last factorisation.
@@ -87,6 +89,8 @@ class FixedStepIntegrator {
   bool linearisation_current_ = false;  // jacobian_ may serve steps after linearised_at_
   SimState rates_at_;  // the state a1_, zd1_ hold the rates of (empty: none yet)
   MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
+  MatX stiffness2_, stiffness3_;  // Kq + Kz Zv and Kz Zq: reduced_ = M - g Kv - g² (these, g³)
+  bool symmetric_ = false;  // M, Kv and both of these are symmetric: Cholesky may apply
   Eigen::LLT<MatX> cholesky_;
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
