@@ -39,6 +39,8 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
   if (kind != IntegratorKind::rosenbrock2) return;
   jacobian_ = StiffJacobian(nq, nz);
   reduced_ = stiffness2_ = stiffness3_ = MatX::Zero(nq, nq);
+  rows_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
+  cols_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
   coupling_ = MatX::Zero(nz, nq);
   cholesky_ = Eigen::LLT<MatX>(nq);
   lu_ = Eigen::PartialPivLU<MatX>(nq);
@@ -174,22 +176,44 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
 //   (M - g Kv - g² Kq - g Kz C) kv = M rv + g Kq rq + g Kz w,   kz = w + C kv.
 // The matrix is a polynomial in g, M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq: its coefficients are
 // made once a linearisation (prepare_reduction), and each step's g only sums them.
+namespace {
+
+// out += a bᵀ over the nonzero entries of a and b only (their indices gathered into the scratch
+// lists, sized by the caller): a servo's integral couples one joint to itself, a contact point's
+// a few coordinates, and Eigen's dense outer product spent most of its time on zeros.
+void add_sparse_outer(MatX& out, const auto& a, const auto& b, std::vector<int>& rows,
+                      std::vector<int>& cols) {
+  int nr = 0, nc = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (a[i] != 0.0) rows[nr++] = static_cast<int>(i);
+  if (nr == 0) return;
+  for (Eigen::Index i = 0; i < b.size(); ++i)
+    if (b[i] != 0.0) cols[nc++] = static_cast<int>(i);
+  for (int c = 0; c < nc; ++c)
+    for (int r = 0; r < nr; ++r) out(rows[r], cols[c]) += a[rows[r]] * b[cols[c]];
+}
+
+// Symmetric to round-off: |m_ij - m_ji| <= 1e-13 max |m|.
+bool symmetric(const MatX& m) {
+  const double tolerance = 1e-13 * m.cwiseAbs().maxCoeff();
+  for (Eigen::Index c = 1; c < m.cols(); ++c)
+    for (Eigen::Index r = 0; r < c; ++r)
+      if (std::abs(m(r, c) - m(c, r)) > tolerance) return false;
+  return true;
+}
+
+}  // namespace
+
 void FixedStepIntegrator::prepare_reduction() {
   const StiffJacobian& j = jacobian_;
-  // Kz has a column per extra state and most are zero (a servo's integral acts on one joint, a
-  // point out of contact on none): the products are summed over its nonzero columns only.
   stiffness2_ = j.tau_q;
   stiffness3_.setZero();
   for (Eigen::Index k = 0; k < j.tau_z.cols(); ++k) {
-    if (j.tau_z.col(k).isZero(0.0)) continue;
-    if (!j.zdot_v.row(k).isZero(0.0)) stiffness2_.noalias() += j.tau_z.col(k) * j.zdot_v.row(k);
-    if (!j.zdot_q.row(k).isZero(0.0)) stiffness3_.noalias() += j.tau_z.col(k) * j.zdot_q.row(k);
+    add_sparse_outer(stiffness2_, j.tau_z.col(k), j.zdot_v.row(k), rows_, cols_);
+    add_sparse_outer(stiffness3_, j.tau_z.col(k), j.zdot_q.row(k), rows_, cols_);
   }
   // Cholesky reads one triangle: only for a matrix symmetric to round-off (the mass matrix plus
   // the servos' and the ground's gains are), and only where it succeeds (positive definite).
-  auto symmetric = [](const MatX& m) {
-    return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-13 * m.cwiseAbs().maxCoeff();
-  };
   symmetric_ = symmetric(j.mass) && symmetric(j.tau_v) && symmetric(stiffness2_) &&
                symmetric(stiffness3_);
 }
@@ -206,6 +230,23 @@ void FixedStepIntegrator::factorise(double g) {
   if (!use_cholesky_) lu_.compute(reduced_);
 }
 
+// L Lᵀ x = b by substitution on the factor's storage (lower triangle): for a 9 x 9 matrix these
+// loops are a fifth of the time of Eigen's general triangular solver.
+void FixedStepIntegrator::solve_cholesky(const VecX& b, VecX& x) const {
+  const MatX& l = cholesky_.matrixLLT();
+  const Eigen::Index n = b.size();
+  x = b;
+  for (Eigen::Index c = 0; c < n; ++c) {  // L y = b, column by column
+    x[c] /= l(c, c);
+    for (Eigen::Index r = c + 1; r < n; ++r) x[r] -= l(r, c) * x[c];
+  }
+  for (Eigen::Index r = n - 1; r >= 0; --r) {  // Lᵀ x = y, row r of Lᵀ is column r of L
+    double sum = x[r];
+    for (Eigen::Index k = r + 1; k < n; ++k) sum -= l(k, r) * x[k];
+    x[r] = sum / l(r, r);
+  }
+}
+
 void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz,
                                       VecX& kq, VecX& kv, VecX& kz) {
   const StiffJacobian& j = jacobian_;
@@ -215,7 +256,7 @@ void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, 
   rhs_.noalias() += g * (j.tau_q * rq);
   rhs_.noalias() += g * (j.tau_z * w_);
   if (use_cholesky_)
-    kv = cholesky_.solve(rhs_);
+    solve_cholesky(rhs_, kv);
   else
     kv = lu_.solve(rhs_);
   kq = rq + g * kv;

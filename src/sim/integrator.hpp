@@ -16,6 +16,7 @@
 // (see renew_linearisation).
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -73,6 +74,8 @@ class FixedStepIntegrator {
   void prepare_reduction();
   /// Factorises the reduced matrix of W = I - g J (g = γ h) for the current jacobian_.
   void factorise(double g);
+  /// reduced_ x = b with the Cholesky factor.
+  void solve_cholesky(const VecX& b, VecX& x) const;
   /// Solves W (kq, kv, kz) = (rq, rv, rz) with the last factorisation.
   void solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz, VecX& kq, VecX& kv,
                    VecX& kz);
@@ -91,6 +94,7 @@ class FixedStepIntegrator {
   MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
   MatX stiffness2_, stiffness3_;  // Kq + Kz Zv and Kz Zq: reduced_ = M - g Kv - g² (these, g³)
   bool symmetric_ = false;  // M, Kv and both of these are symmetric: Cholesky may apply
+  std::vector<int> rows_, cols_;  // scratch of prepare_reduction's sparse products
   Eigen::LLT<MatX> cholesky_;
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
