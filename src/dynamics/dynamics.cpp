@@ -15,13 +15,41 @@ int axis(DofKind kind) {
   return 0;
 }
 
-Transform2 joint_motion(DofKind kind, double q) {
-  switch (kind) {
-    case DofKind::hinge: return Transform2::from(q, Vec2::Zero());
-    case DofKind::slide_x: return {1.0, 0.0, Vec2(q, 0.0)};
-    case DofKind::slide_z: return {1.0, 0.0, Vec2(0.0, q)};
+// The link's placement in its parent, placement * (the joint's own motion by q), multiplied out:
+// a hinge turns the frame in place (so the origin stays), a slide moves it along an axis of the
+// joint frame (so the rotation stays). One sincos a hinge and no product of whole transforms.
+Transform2 placement_at(const Link& link, double q) {
+  const Transform2& p = link.placement;
+  switch (link.kind) {
+    case DofKind::hinge: {
+      const double c = std::cos(q), s = std::sin(q);
+      return {p.c * c - p.s * s, p.s * c + p.c * s, p.origin};
+    }
+    case DofKind::slide_x: return {p.c, p.s, p.origin + q * Vec2(p.c, -p.s)};
+    case DofKind::slide_z: return {p.c, p.s, p.origin + q * Vec2(p.s, p.c)};
   }
-  return {};
+  return p;
+}
+
+// v x (S qd): the velocity-product acceleration of a link's own joint rate, cross_motion with
+// S qd written out for its one nonzero entry.
+Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
+  switch (kind) {
+    case DofKind::hinge: return {0.0, -qd * v[2], qd * v[1]};
+    case DofKind::slide_x: return {0.0, 0.0, -qd * v[0]};
+    case DofKind::slide_z: return {0.0, qd * v[0], 0.0};
+  }
+  return Vec3::Zero();
+}
+
+// m + S amount: a motion moved along the link's joint axis. A switch with constant indices, not
+// m[axis(kind)], so m can stay in registers.
+void add_along_joint(DofKind kind, double amount, Vec3& m) {
+  switch (kind) {
+    case DofKind::hinge: m[0] += amount; return;
+    case DofKind::slide_x: m[1] += amount; return;
+    case DofKind::slide_z: m[2] += amount; return;
+  }
 }
 
 // Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
@@ -67,15 +95,16 @@ void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, Dynam
   const bool moving = qd.size() == static_cast<Eigen::Index>(links.size());
   for (size_t i = 0; i < links.size(); ++i) {
     const Link& link = links[i];
-    data.to_parent[i] = link.placement * joint_motion(link.kind, q[i]);
+    const Transform2 to_parent = placement_at(link, q[i]);
+    data.to_parent[i] = to_parent;
     Vec3 v = Vec3::Zero();
     if (link.parent >= 0) {
-      data.to_world[i] = data.to_world[link.parent] * data.to_parent[i];
-      v = data.to_parent[i].motion_to_child(data.velocity[link.parent]);
+      data.to_world[i] = data.to_world[link.parent] * to_parent;
+      v = to_parent.motion_to_child(data.velocity[link.parent]);
     } else {
-      data.to_world[i] = data.to_parent[i];
+      data.to_world[i] = to_parent;
     }
-    if (moving) v[axis(link.kind)] += qd[i];
+    if (moving) add_along_joint(link.kind, qd[i], v);
     data.velocity[i] = v;
   }
 }
@@ -90,9 +119,9 @@ void inverse_dynamics(const Model& model, const VecX& q, const VecX& qd, const V
     const Link& link = links[i];
     const int k = axis(link.kind);
     const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
-    Vec3 s_qd = Vec3::Zero();
-    s_qd[k] = qd.size() == n ? qd[i] : 0.0;
-    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + cross_motion(data.velocity[i], s_qd);
+    const double rate = qd.size() == n ? qd[i] : 0.0;
+    Vec3 a = data.to_parent[i].motion_to_child(a_parent) +
+             joint_rate_product(link.kind, data.velocity[i], rate);
     a[k] += qdd[i];
     data.acc[i] = a;
     const Vec3 momentum = link.inertia * data.velocity[i];
@@ -127,24 +156,57 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
   // Pass 1: velocity-product accelerations and bias forces of each link alone.
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    Vec3 s_qd = Vec3::Zero();
-    s_qd[axis(link.kind)] = qd[i];
-    data.bias_acc[i] = cross_motion(data.velocity[i], s_qd);
+    const Vec3& v = data.velocity[i];
+    data.bias_acc[i] = joint_rate_product(link.kind, v, qd[i]);
     data.articulated[i] = link.inertia;
-    data.pa[i] = cross_force(data.velocity[i], link.inertia * data.velocity[i]) - data.f_ext[i];
+    data.pa[i] = cross_force(v, link.inertia * v) - data.f_ext[i];
   }
   // Pass 2: articulated inertias and bias forces, leaves to root.
   for (int i = n - 1; i >= 0; --i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
     const Mat3& ia = data.articulated[i];
+    const Vec3& pa = data.pa[i];
+    if (link.kind == DofKind::hinge) {
+      // S = e0, so U = Iᴬ e0 and d = 1 / Iᴬ(0, 0); Iᴬ - U d Uᵀ then has row and column 0 zero:
+      // only its 2x2 linear block G is left to reduce and hand on.
+      const double d = 1.0 / ia(0, 0);
+      const double u = tau[i] - pa[0];
+      data.u_col[i] = ia.col(0);
+      data.d[i] = d;
+      data.u[i] = u;
+      if (link.parent < 0) continue;
+      const double u1 = ia(1, 0), u2 = ia(2, 0), ud = u * d;
+      const Symmetric2 g{ia(1, 1) - u1 * u1 * d, ia(1, 2) - u1 * u2 * d, ia(2, 2) - u2 * u2 * d};
+      const Vec3& c = data.bias_acc[i];  // (0, c_x, c_z) for a hinge
+      const Vec2 g_c = g * Vec2(c[1], c[2]);
+      // pa + (Iᴬ - U d Uᵀ) c + U d u; its moment pa[0] + Iᴬ(0, 0) d u is pa[0] + u = tau.
+      const Vec3 pa_reduced(tau[i], pa[1] + g_c.x() + u1 * ud, pa[2] + g_c.y() + u2 * ud);
+      const Transform2& x = data.to_parent[i];
+      // inertia_to_parent of [[0, 0], [0, G]]: G_A = R G Rᵀ, top = G_A p, corner = p.top.
+      const Symmetric2 g_a = x.rotate(g);
+      const Vec2 p(x.origin.y(), -x.origin.x());
+      const Vec2 top = g_a * p;
+      Mat3& parent = data.articulated[link.parent];
+      parent(0, 0) += p.dot(top);
+      parent(0, 1) += top.x();
+      parent(0, 2) += top.y();
+      parent(1, 0) += top.x();
+      parent(2, 0) += top.y();
+      parent(1, 1) += g_a.xx;
+      parent(1, 2) += g_a.xz;
+      parent(2, 1) += g_a.xz;
+      parent(2, 2) += g_a.zz;
+      data.pa[link.parent] += x.force_to_parent(pa_reduced);
+      continue;
+    }
+    const int k = axis(link.kind);
     data.u_col[i] = ia.col(k);
     data.d[i] = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
-    data.u[i] = tau[i] - data.pa[i][k];
+    data.u[i] = tau[i] - pa[k];
     if (link.parent < 0) continue;
     const Vec3& U = data.u_col[i];
     const Mat3 ia_reduced = ia - (U * data.d[i]) * U.transpose();
-    const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] * data.d[i]);
+    const Vec3 pa_reduced = pa + ia_reduced * data.bias_acc[i] + U * (data.u[i] * data.d[i]);
     data.articulated[link.parent] += data.to_parent[i].inertia_to_parent(ia_reduced);
     data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
   }
@@ -152,11 +214,10 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
   qdd.resize(n);
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
     const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
     Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
     qdd[i] = (data.u[i] - data.u_col[i].dot(a)) * data.d[i];
-    a[k] += qdd[i];
+    add_along_joint(link.kind, qdd[i], a);
     data.acc[i] = a;
   }
 }

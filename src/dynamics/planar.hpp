@@ -33,6 +33,14 @@ inline Eigen::Matrix2d rotation_y(double angle_rad) {
   return r;
 }
 
+/// A symmetric 2x2 matrix [[xx, xz], [xz, zz]] by its three unique entries (the linear block of
+/// a planar inertia, in (x, z) axes).
+struct Symmetric2 {
+  double xx = 0.0, xz = 0.0, zz = 0.0;
+
+  Vec2 operator*(const Vec2& r) const { return {xx * r.x() + xz * r.y(), xz * r.x() + zz * r.y()}; }
+};
+
 /// The placement of a frame B in a frame A: a point with B-coordinates r has A-coordinates
 /// origin + R(angle) r. Composes like a rigid motion. Stores cos and sin, not the angle.
 struct Transform2 {
@@ -58,11 +66,14 @@ struct Transform2 {
     return {c * inner.c - s * inner.s, s * inner.c + c * inner.s, apply(inner.origin)};
   }
 
-  /// Motion vector in A coordinates -> the same motion in B coordinates (Featherstone's B X A).
+  /// Motion vector in A coordinates -> the same motion in B coordinates (Featherstone's B X A):
+  /// the velocity moved to B's origin, v + omega x o, then turned into B's axes.
+  // Written in scalars, like force_to_parent: these two are the inner step of every recursion,
+  // and a 2-vector tail of a 3-vector makes the compiler reload it from the stack straddling two
+  // stores, which stalls each link's step on the previous one.
   Vec3 motion_to_child(const Vec3& m) const {
-    const Vec2 v_at_b = m.tail<2>() + cross_y(m[0], origin);
-    const Vec2 v = unrotate(v_at_b);
-    return {m[0], v.x(), v.y()};
+    const double vx = m[1] + m[0] * origin.y(), vz = m[2] - m[0] * origin.x();
+    return {m[0], c * vx - s * vz, s * vx + c * vz};
   }
   /// Motion vector in B coordinates -> A coordinates.
   Vec3 motion_to_parent(const Vec3& m) const {
@@ -72,8 +83,8 @@ struct Transform2 {
   }
   /// Force vector in B coordinates -> A coordinates (Featherstone's A X* B).
   Vec3 force_to_parent(const Vec3& f) const {
-    const Vec2 force = rotate(f.tail<2>());
-    return {f[0] + moment_y(origin, force), force.x(), force.y()};
+    const double fx = c * f[1] + s * f[2], fz = -s * f[1] + c * f[2];
+    return {f[0] + origin.y() * fx - origin.x() * fz, fx, fz};  // f[0] + moment_y(origin, force)
   }
   /// Force vector in A coordinates -> B coordinates.
   Vec3 force_to_child(const Vec3& f) const {
@@ -91,23 +102,30 @@ struct Transform2 {
     return x;
   }
 
+  /// R G R^T: a symmetric 2x2 tensor in B axes (the linear block of an inertia) in A axes.
+  /// Through the double angle (cos 2a = c^2 - s^2, sin 2a = 2 c s): that needs c^2 + s^2 = 1,
+  /// true to round-off for every Transform2 made from angles, and saves a third of the products.
+  Symmetric2 rotate(const Symmetric2& g) const {
+    const double cos2 = c * c - s * s, sin2 = 2.0 * c * s;
+    const double mean = 0.5 * (g.xx + g.zz), half_difference = 0.5 * (g.xx - g.zz);
+    const double turned = half_difference * cos2 + g.xz * sin2;
+    return {mean + turned, g.xz * cos2 - half_difference * sin2, mean - turned};
+  }
+
   /// X^T I X for X = motion_matrix_to_child(): a symmetric inertia in B coordinates seen from A
-  /// (how ABA and CRBA hand a child's inertia to its parent). Uses X's structure
-  /// [[1, 0], [r, R^T]]: alpha + 2 r.beta + r^T G r; R (beta + G r); R G R^T.
+  /// (how ABA and CRBA hand a child's inertia to its parent). With I = [[alpha, beta^T],
+  /// [beta, G]], beta_A = R beta, G_A = R G R^T and p = (o_z, -o_x), X^T I X is
+  /// [[alpha + p.(2 beta_A + G_A p), (beta_A + G_A p)^T], [beta_A + G_A p, G_A]]: worked out in
+  /// A's axes, each of its six unique entries is computed once.
   Mat3 inertia_to_parent(const Mat3& i) const {
-    const Vec2 r = unrotate(Vec2(origin.y(), -origin.x()));
-    const Vec2 beta = i.block<2, 1>(1, 0);
-    const Eigen::Matrix2d g = i.block<2, 2>(1, 1);
-    const Vec2 g_r = g * r;
-    const Vec2 top = rotate(beta + g_r);
-    Eigen::Matrix2d rot;
-    rot << c, s, -s, c;  // R: B -> A
-    const Eigen::Matrix2d g_a = rot * g * rot.transpose();
+    const Vec2 beta_a = rotate(Vec2(i(1, 0), i(2, 0)));
+    const Symmetric2 g_a = rotate(Symmetric2{i(1, 1), i(1, 2), i(2, 2)});
+    const Vec2 p(origin.y(), -origin.x());
+    const Vec2 top = beta_a + g_a * p;
     Mat3 out;
-    out(0, 0) = i(0, 0) + 2.0 * r.dot(beta) + r.dot(g_r);
-    out.block<2, 1>(1, 0) = top;
-    out.block<1, 2>(0, 1) = top.transpose();
-    out.block<2, 2>(1, 1) = g_a;
+    out << i(0, 0) + p.dot(beta_a + top), top.x(), top.y(),
+           top.x(), g_a.xx, g_a.xz,
+           top.y(), g_a.xz, g_a.zz;
     return out;
   }
 };
