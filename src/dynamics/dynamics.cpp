@@ -83,10 +83,9 @@ DynamicsData::DynamicsData(const Model& model) {
   acc.assign(n, Vec3::Zero());
   force.assign(n, Vec3::Zero());
   pa.assign(n, Vec3::Zero());
-  u_col.assign(n, Vec3::Zero());
   articulated.assign(n, Mat3::Zero());
-  d.assign(n, 0.0);
-  u.assign(n, 0.0);
+  qdd_at_rest_parent.assign(n, 0.0);
+  qdd_per_parent_acc.assign(n, Vec3::Zero());
   f_ext.assign(n, Vec3::Zero());
 }
 
@@ -153,6 +152,7 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
   gather_external_forces(forces, data);
   const auto& links = model.links();
   const int n = static_cast<int>(links.size());
+  const Vec3 world_acc = world_acceleration(model);
   // Pass 1: velocity-product accelerations and bias forces of each link alone.
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
@@ -161,33 +161,39 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
     data.articulated[i] = link.inertia;
     data.pa[i] = cross_force(v, link.inertia * v) - data.f_ext[i];
   }
-  // Pass 2: articulated inertias and bias forces, leaves to root.
+  // Pass 2: articulated inertias and bias forces, leaves to root. Each link also keeps what
+  // pass 3 needs to find its qdd from its parent's acceleration a_p alone:
+  //   qdd = (u - Uᵀ (X a_p + c)) d = (u - Uᵀ c) d - (d Xᵀ U)ᵀ a_p,
+  // with Xᵀ U = force_to_parent(U), so that pass 3's chain is one dot product a link.
   for (int i = n - 1; i >= 0; --i) {
     const Link& link = links[i];
+    const Transform2& x = data.to_parent[i];
     const Mat3& ia = data.articulated[i];
     const Vec3& pa = data.pa[i];
+    const Vec3& c = data.bias_acc[i];
     if (link.kind == DofKind::hinge) {
       // S = e0, so U = Iᴬ e0 and d = 1 / Iᴬ(0, 0); Iᴬ - U d Uᵀ then has row and column 0 zero:
-      // only its 2x2 linear block G is left to reduce and hand on.
-      const double d = 1.0 / ia(0, 0);
+      // only its 2x2 linear block G is left to reduce and hand on. Element by element, not as
+      // Eigen expressions: this is the chain from a foot up to the root, and a vector load of
+      // entries just stored one by one (by the child's step) stalls it.
+      const double u0 = ia(0, 0), u1 = ia(1, 0), u2 = ia(2, 0);
+      const double d = 1.0 / u0;
       const double u = tau[i] - pa[0];
-      data.u_col[i] = ia.col(0);
-      data.d[i] = d;
-      data.u[i] = u;
+      data.qdd_at_rest_parent[i] = (u - u1 * c[1] - u2 * c[2]) * d;  // c = (0, c_x, c_z)
+      data.qdd_per_parent_acc[i] = d * x.force_to_parent({u0, u1, u2});
       if (link.parent < 0) continue;
-      const double u1 = ia(1, 0), u2 = ia(2, 0), ud = u * d;
+      const double ud = u * d;
       const Symmetric2 g{ia(1, 1) - u1 * u1 * d, ia(1, 2) - u1 * u2 * d, ia(2, 2) - u2 * u2 * d};
-      const Vec3& c = data.bias_acc[i];  // (0, c_x, c_z) for a hinge
       const Vec2 g_c = g * Vec2(c[1], c[2]);
       // pa + (Iᴬ - U d Uᵀ) c + U d u; its moment pa[0] + Iᴬ(0, 0) d u is pa[0] + u = tau.
-      const Vec3 pa_reduced(tau[i], pa[1] + g_c.x() + u1 * ud, pa[2] + g_c.y() + u2 * ud);
-      const Transform2& x = data.to_parent[i];
+      const Vec3 pa_to_parent =
+          x.force_to_parent({tau[i], pa[1] + g_c.x() + u1 * ud, pa[2] + g_c.y() + u2 * ud});
       // inertia_to_parent of [[0, 0], [0, G]]: G_A = R G Rᵀ, top = G_A p, corner = p.top.
       const Symmetric2 g_a = x.rotate(g);
       const Vec2 p(x.origin.y(), -x.origin.x());
       const Vec2 top = g_a * p;
       Mat3& parent = data.articulated[link.parent];
-      parent(0, 0) += p.dot(top);
+      parent(0, 0) += p.x() * top.x() + p.y() * top.y();
       parent(0, 1) += top.x();
       parent(0, 2) += top.y();
       parent(1, 0) += top.x();
@@ -196,28 +202,35 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
       parent(1, 2) += g_a.xz;
       parent(2, 1) += g_a.xz;
       parent(2, 2) += g_a.zz;
-      data.pa[link.parent] += x.force_to_parent(pa_reduced);
+      Vec3& parent_pa = data.pa[link.parent];
+      parent_pa[0] += pa_to_parent[0];
+      parent_pa[1] += pa_to_parent[1];
+      parent_pa[2] += pa_to_parent[2];
       continue;
     }
     const int k = axis(link.kind);
-    data.u_col[i] = ia.col(k);
-    data.d[i] = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
-    data.u[i] = tau[i] - pa[k];
+    const Vec3 U = ia.col(k);
+    const double d = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
+    const double u = tau[i] - pa[k];
+    data.qdd_at_rest_parent[i] = (u - U.dot(c)) * d;
+    data.qdd_per_parent_acc[i] = d * x.force_to_parent(U);
     if (link.parent < 0) continue;
-    const Vec3& U = data.u_col[i];
-    const Mat3 ia_reduced = ia - (U * data.d[i]) * U.transpose();
-    const Vec3 pa_reduced = pa + ia_reduced * data.bias_acc[i] + U * (data.u[i] * data.d[i]);
-    data.articulated[link.parent] += data.to_parent[i].inertia_to_parent(ia_reduced);
-    data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
+    const Mat3 ia_reduced = ia - (U * d) * U.transpose();
+    const Vec3 pa_reduced = pa + ia_reduced * c + U * (u * d);
+    data.articulated[link.parent] += x.inertia_to_parent(ia_reduced);
+    data.pa[link.parent] += x.force_to_parent(pa_reduced);
   }
   // Pass 3: accelerations, root to leaves.
   qdd.resize(n);
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
+    const Vec3& a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acc;
+    const Vec3& gain = data.qdd_per_parent_acc[i];
+    const double qdd_i = data.qdd_at_rest_parent[i] - gain[0] * a_parent[0] -
+                         gain[1] * a_parent[1] - gain[2] * a_parent[2];
     Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
-    qdd[i] = (data.u[i] - data.u_col[i].dot(a)) * data.d[i];
-    add_along_joint(link.kind, qdd[i], a);
+    add_along_joint(link.kind, qdd_i, a);
+    qdd[i] = qdd_i;
     data.acc[i] = a;
   }
 }

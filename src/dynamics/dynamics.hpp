@@ -33,9 +33,11 @@ struct DynamicsData {
   std::vector<Vec3> velocity;         ///< link spatial velocity, in link coordinates
 
   // Scratch of ABA / RNEA / CRBA:
-  std::vector<Vec3> bias_acc, acc, force, pa, u_col;
+  std::vector<Vec3> bias_acc, acc, force, pa;
   std::vector<Mat3> articulated;
-  std::vector<double> d, u;  ///< ABA: d holds 1 / (Sᵀ Iᴬ S) per link, u the joint's bias
+  /// ABA: a link's qdd = qdd_at_rest_parent - qdd_per_parent_acc · (its parent's acceleration).
+  std::vector<double> qdd_at_rest_parent;
+  std::vector<Vec3> qdd_per_parent_acc;
   std::vector<Vec3> f_ext;
 };
 
