@@ -42,14 +42,16 @@ Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
   return Vec3::Zero();
 }
 
-// m + S amount: a motion moved along the link's joint axis. A switch with constant indices, not
-// m[axis(kind)], so m can stay in registers.
-void add_along_joint(DofKind kind, double amount, Vec3& m) {
+// S amount: the motion of the link's own joint at that rate (or acceleration), in link
+// coordinates. A vector built per kind, not m[axis(kind)] += amount, which the compiler does
+// through the stack, reloading the vector across the one entry it just stored.
+Vec3 along_joint(DofKind kind, double amount) {
   switch (kind) {
-    case DofKind::hinge: m[0] += amount; return;
-    case DofKind::slide_x: m[1] += amount; return;
-    case DofKind::slide_z: m[2] += amount; return;
+    case DofKind::hinge: return {amount, 0.0, 0.0};
+    case DofKind::slide_x: return {0.0, amount, 0.0};
+    case DofKind::slide_z: return {0.0, 0.0, amount};
   }
+  return Vec3::Zero();
 }
 
 // Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
@@ -96,15 +98,14 @@ void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, Dynam
     const Link& link = links[i];
     const Transform2 to_parent = placement_at(link, q[i]);
     data.to_parent[i] = to_parent;
-    Vec3 v = Vec3::Zero();
+    const Vec3 joint_velocity = along_joint(link.kind, moving ? qd[i] : 0.0);
     if (link.parent >= 0) {
       data.to_world[i] = data.to_world[link.parent] * to_parent;
-      v = to_parent.motion_to_child(data.velocity[link.parent]);
+      data.velocity[i] = to_parent.motion_to_child(data.velocity[link.parent]) + joint_velocity;
     } else {
       data.to_world[i] = to_parent;
+      data.velocity[i] = joint_velocity;
     }
-    if (moving) add_along_joint(link.kind, qd[i], v);
-    data.velocity[i] = v;
   }
 }
 
@@ -116,12 +117,11 @@ void inverse_dynamics(const Model& model, const VecX& q, const VecX& qd, const V
   const int n = static_cast<int>(links.size());
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
     const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
     const double rate = qd.size() == n ? qd[i] : 0.0;
-    Vec3 a = data.to_parent[i].motion_to_child(a_parent) +
-             joint_rate_product(link.kind, data.velocity[i], rate);
-    a[k] += qdd[i];
+    const Vec3 a = data.to_parent[i].motion_to_child(a_parent) +
+                   joint_rate_product(link.kind, data.velocity[i], rate) +
+                   along_joint(link.kind, qdd[i]);
     data.acc[i] = a;
     const Vec3 momentum = link.inertia * data.velocity[i];
     data.force[i] = link.inertia * a + cross_force(data.velocity[i], momentum) - data.f_ext[i];
@@ -228,10 +228,9 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
     const Vec3& gain = data.qdd_per_parent_acc[i];
     const double qdd_i = data.qdd_at_rest_parent[i] - gain[0] * a_parent[0] -
                          gain[1] * a_parent[1] - gain[2] * a_parent[2];
-    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
-    add_along_joint(link.kind, qdd_i, a);
+    data.acc[i] = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i] +
+                  along_joint(link.kind, qdd_i);
     qdd[i] = qdd_i;
-    data.acc[i] = a;
   }
 }
 
