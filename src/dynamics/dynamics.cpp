@@ -31,27 +31,21 @@ Transform2 placement_at(const Link& link, double q) {
   return p;
 }
 
-// v x (S qd): the velocity-product acceleration of a link's own joint rate, cross_motion with
-// S qd written out for its one nonzero entry.
-Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
-  switch (kind) {
-    case DofKind::hinge: return {0.0, -qd * v[2], qd * v[1]};
-    case DofKind::slide_x: return {0.0, 0.0, -qd * v[0]};
-    case DofKind::slide_z: return {0.0, qd * v[0], 0.0};
-  }
-  return Vec3::Zero();
+// The motion subspace S of each joint kind, a unit vector in link coordinates, indexed by
+// DofKind. Read from a table, not built in a switch: a vector put together in a branch goes
+// through the stack, and reloading it stalls the recursion it feeds.
+static_assert(static_cast<int>(DofKind::slide_x) == 0 && static_cast<int>(DofKind::slide_z) == 1 &&
+              static_cast<int>(DofKind::hinge) == 2);
+constexpr double kMotionSubspace[3][3] = {{0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}};
+
+// S amount: the motion of the link's own joint at that rate (or acceleration), link coordinates.
+Vec3 along_joint(DofKind kind, double amount) {
+  return amount * Eigen::Map<const Vec3>(kMotionSubspace[static_cast<int>(kind)]);
 }
 
-// S amount: the motion of the link's own joint at that rate (or acceleration), in link
-// coordinates. A vector built per kind, not m[axis(kind)] += amount, which the compiler does
-// through the stack, reloading the vector across the one entry it just stored.
-Vec3 along_joint(DofKind kind, double amount) {
-  switch (kind) {
-    case DofKind::hinge: return {amount, 0.0, 0.0};
-    case DofKind::slide_x: return {0.0, amount, 0.0};
-    case DofKind::slide_z: return {0.0, 0.0, amount};
-  }
-  return Vec3::Zero();
+// v x (S qd): the velocity-product acceleration of a link's own joint rate.
+Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
+  return cross_motion(v, along_joint(kind, qd));
 }
 
 // Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
