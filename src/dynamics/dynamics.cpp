@@ -48,6 +48,26 @@ Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
   return cross_motion(v, along_joint(kind, qd));
 }
 
+// sum += i and sum += f, entry by entry: in ABA's leaf-to-root chain, where the parent's entries
+// are read back one at a time, a vector store would be loaded in pieces, or scalar stores as a
+// vector, and either stalls the chain.
+void add_entrywise(const SymmetricInertia& i, Mat3& sum) {
+  sum(0, 0) += i.angular;
+  sum(0, 1) += i.beta.x();
+  sum(0, 2) += i.beta.y();
+  sum(1, 0) += i.beta.x();
+  sum(2, 0) += i.beta.y();
+  sum(1, 1) += i.linear.xx;
+  sum(1, 2) += i.linear.xz;
+  sum(2, 1) += i.linear.xz;
+  sum(2, 2) += i.linear.zz;
+}
+void add_entrywise(const Vec3& f, Vec3& sum) {
+  sum[0] += f[0];
+  sum[1] += f[1];
+  sum[2] += f[2];
+}
+
 // Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
 Vec3 world_acceleration(const Model& model) { return {0.0, 0.0, model.gravity_mps2()}; }
 
@@ -88,10 +108,12 @@ DynamicsData::DynamicsData(const Model& model) {
 void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, DynamicsData& data) {
   const auto& links = model.links();
   const bool moving = qd.size() == static_cast<Eigen::Index>(links.size());
+  // The placements first, in a loop of their own: their sincos calls are independent of each
+  // other, and out of the chain below, which then keeps its values in registers across links.
+  for (size_t i = 0; i < links.size(); ++i) data.to_parent[i] = placement_at(links[i], q[i]);
   for (size_t i = 0; i < links.size(); ++i) {
     const Link& link = links[i];
-    const Transform2 to_parent = placement_at(link, q[i]);
-    data.to_parent[i] = to_parent;
+    const Transform2& to_parent = data.to_parent[i];
     const Vec3 joint_velocity = along_joint(link.kind, moving ? qd[i] : 0.0);
     if (link.parent >= 0) {
       data.to_world[i] = data.to_world[link.parent] * to_parent;
@@ -186,33 +208,31 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
       const Symmetric2 g_a = x.rotate(g);
       const Vec2 p(x.origin.y(), -x.origin.x());
       const Vec2 top = g_a * p;
-      Mat3& parent = data.articulated[link.parent];
-      parent(0, 0) += p.x() * top.x() + p.y() * top.y();
-      parent(0, 1) += top.x();
-      parent(0, 2) += top.y();
-      parent(1, 0) += top.x();
-      parent(2, 0) += top.y();
-      parent(1, 1) += g_a.xx;
-      parent(1, 2) += g_a.xz;
-      parent(2, 1) += g_a.xz;
-      parent(2, 2) += g_a.zz;
-      Vec3& parent_pa = data.pa[link.parent];
-      parent_pa[0] += pa_to_parent[0];
-      parent_pa[1] += pa_to_parent[1];
-      parent_pa[2] += pa_to_parent[2];
+      add_entrywise({p.x() * top.x() + p.y() * top.y(), top, g_a},
+                    data.articulated[link.parent]);
+      add_entrywise(pa_to_parent, data.pa[link.parent]);
       continue;
     }
+    // A slide (the floating base's massless x and z): the general step, its Iᴬ read entry by
+    // entry too, since its child, the base's hinge, has just stored them so.
     const int k = axis(link.kind);
-    const Vec3 U = ia.col(k);
-    const double d = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
+    const Vec3 U(ia(0, k), ia(1, k), ia(2, k));
+    const double d = 1.0 / U[k];  // kept inverted: one division a link instead of eleven
     const double u = tau[i] - pa[k];
     data.qdd_at_rest_parent[i] = (u - U.dot(c)) * d;
     data.qdd_per_parent_acc[i] = d * x.force_to_parent(U);
     if (link.parent < 0) continue;
-    const Mat3 ia_reduced = ia - (U * d) * U.transpose();
-    const Vec3 pa_reduced = pa + ia_reduced * c + U * (u * d);
-    data.articulated[link.parent] += x.inertia_to_parent(ia_reduced);
-    data.pa[link.parent] += x.force_to_parent(pa_reduced);
+    const Vec3 dU = d * U;
+    const SymmetricInertia reduced{ia(0, 0) - dU[0] * U[0],
+                                   Vec2(ia(1, 0) - dU[1] * U[0], ia(2, 0) - dU[2] * U[0]),
+                                   {ia(1, 1) - dU[1] * U[1], ia(2, 1) - dU[2] * U[1],
+                                    ia(2, 2) - dU[2] * U[2]}};
+    // pa + (Iᴬ - U d Uᵀ) c + U d u, with c = (0, c_x, c_z) as for every joint kind.
+    const Vec2 reduced_c = reduced.linear * Vec2(c[1], c[2]);
+    const Vec3 pa_reduced(pa[0] + reduced.beta.dot(Vec2(c[1], c[2])) + dU[0] * u,
+                          pa[1] + reduced_c.x() + dU[1] * u, pa[2] + reduced_c.y() + dU[2] * u);
+    add_entrywise(x.inertia_to_parent(reduced), data.articulated[link.parent]);
+    add_entrywise(x.force_to_parent(pa_reduced), data.pa[link.parent]);
   }
   // Pass 3: accelerations, root to leaves.
   qdd.resize(n);

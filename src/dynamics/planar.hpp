@@ -41,6 +41,24 @@ struct Symmetric2 {
   Vec2 operator*(const Vec2& r) const { return {xx * r.x() + xz * r.y(), xz * r.x() + zz * r.y()}; }
 };
 
+/// A symmetric planar inertia [[angular, beta^T], [beta, linear]] by its six unique entries.
+struct SymmetricInertia {
+  double angular = 0.0;
+  Vec2 beta = Vec2::Zero();
+  Symmetric2 linear;
+
+  static SymmetricInertia of(const Mat3& i) {
+    return {i(0, 0), Vec2(i(1, 0), i(2, 0)), {i(1, 1), i(1, 2), i(2, 2)}};
+  }
+  Mat3 matrix() const {
+    Mat3 out;
+    out << angular, beta.x(), beta.y(),
+           beta.x(), linear.xx, linear.xz,
+           beta.y(), linear.xz, linear.zz;
+    return out;
+  }
+};
+
 /// The placement of a frame B in a frame A: a point with B-coordinates r has A-coordinates
 /// origin + R(angle) r. Composes like a rigid motion. Stores cos and sin, not the angle.
 struct Transform2 {
@@ -113,20 +131,19 @@ struct Transform2 {
   }
 
   /// X^T I X for X = motion_matrix_to_child(): a symmetric inertia in B coordinates seen from A
-  /// (how ABA and CRBA hand a child's inertia to its parent). With I = [[alpha, beta^T],
-  /// [beta, G]], beta_A = R beta, G_A = R G R^T and p = (o_z, -o_x), X^T I X is
-  /// [[alpha + p.(2 beta_A + G_A p), (beta_A + G_A p)^T], [beta_A + G_A p, G_A]]: worked out in
-  /// A's axes, each of its six unique entries is computed once.
-  Mat3 inertia_to_parent(const Mat3& i) const {
-    const Vec2 beta_a = rotate(Vec2(i(1, 0), i(2, 0)));
-    const Symmetric2 g_a = rotate(Symmetric2{i(1, 1), i(1, 2), i(2, 2)});
+  /// (how ABA and CRBA hand a child's inertia to its parent). With beta_A = R beta,
+  /// G_A = R G R^T and p = (o_z, -o_x), X^T I X is [[alpha + p.(2 beta_A + G_A p),
+  /// (beta_A + G_A p)^T], [beta_A + G_A p, G_A]]: worked out in A's axes, each of its six unique
+  /// entries is computed once.
+  SymmetricInertia inertia_to_parent(const SymmetricInertia& i) const {
+    const Vec2 beta_a = rotate(i.beta);
+    const Symmetric2 g_a = rotate(i.linear);
     const Vec2 p(origin.y(), -origin.x());
     const Vec2 top = beta_a + g_a * p;
-    Mat3 out;
-    out << i(0, 0) + p.dot(beta_a + top), top.x(), top.y(),
-           top.x(), g_a.xx, g_a.xz,
-           top.y(), g_a.xz, g_a.zz;
-    return out;
+    return {i.angular + p.dot(beta_a + top), top, g_a};
+  }
+  Mat3 inertia_to_parent(const Mat3& i) const {
+    return inertia_to_parent(SymmetricInertia::of(i)).matrix();
   }
 };
 
