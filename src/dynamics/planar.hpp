@@ -131,10 +131,10 @@ struct Transform2 {
   }
 
   /// X^T I X for X = motion_matrix_to_child(): a symmetric inertia in B coordinates seen from A
-  /// (how ABA and CRBA hand a child's inertia to its parent). With beta_A = R beta,
-  /// G_A = R G R^T and p = (o_z, -o_x), X^T I X is [[alpha + p.(2 beta_A + G_A p),
-  /// (beta_A + G_A p)^T], [beta_A + G_A p, G_A]]: worked out in A's axes, each of its six unique
-  /// entries is computed once.
+  /// (how ABA and CRBA hand a child's inertia to its parent). For I = [[angular, beta^T],
+  /// [beta, G]], with beta_A = R beta, G_A = R G R^T and p = (o_z, -o_x), X^T I X is
+  /// [[angular + p.(2 beta_A + G_A p), (beta_A + G_A p)^T], [beta_A + G_A p, G_A]]: worked out in
+  /// A's axes, each of its six unique entries is computed once.
   SymmetricInertia inertia_to_parent(const SymmetricInertia& i) const {
     const Vec2 beta_a = rotate(i.beta);
     const Symmetric2 g_a = rotate(i.linear);
@@ -142,6 +142,7 @@ struct Transform2 {
     const Vec2 top = beta_a + g_a * p;
     return {i.angular + p.dot(beta_a + top), top, g_a};
   }
+  /// The same for an inertia held as a full (symmetric) 3x3 matrix.
   Mat3 inertia_to_parent(const Mat3& i) const {
     return inertia_to_parent(SymmetricInertia::of(i)).matrix();
   }
