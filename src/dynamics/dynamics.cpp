@@ -15,13 +15,57 @@ int axis(DofKind kind) {
   return 0;
 }
 
-Transform2 joint_motion(DofKind kind, double q) {
-  switch (kind) {
-    case DofKind::hinge: return Transform2::from(q, Vec2::Zero());
-    case DofKind::slide_x: return {1.0, 0.0, Vec2(q, 0.0)};
-    case DofKind::slide_z: return {1.0, 0.0, Vec2(0.0, q)};
+// The link's placement in its parent, placement * (the joint's own motion by q), multiplied out:
+// a hinge turns the frame in place (so the origin stays), a slide moves it along an axis of the
+// joint frame (so the rotation stays). One sincos a hinge and no product of whole transforms.
+Transform2 placement_at(const Link& link, double q) {
+  const Transform2& p = link.placement;
+  switch (link.kind) {
+    case DofKind::hinge: {
+      const double c = std::cos(q), s = std::sin(q);
+      return {p.c * c - p.s * s, p.s * c + p.c * s, p.origin};
+    }
+    case DofKind::slide_x: return {p.c, p.s, p.origin + q * Vec2(p.c, -p.s)};
+    case DofKind::slide_z: return {p.c, p.s, p.origin + q * Vec2(p.s, p.c)};
   }
-  return {};
+  return p;
+}
+
+// The motion subspace S of each joint kind, a unit vector in link coordinates, indexed by
+// DofKind. Read from a table, not built in a switch: a vector put together in a branch goes
+// through the stack, and reloading it stalls the recursion it feeds.
+static_assert(static_cast<int>(DofKind::slide_x) == 0 && static_cast<int>(DofKind::slide_z) == 1 &&
+              static_cast<int>(DofKind::hinge) == 2);
+constexpr double kMotionSubspace[3][3] = {{0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}};
+
+// S amount: the motion of the link's own joint at that rate (or acceleration), link coordinates.
+Vec3 along_joint(DofKind kind, double amount) {
+  return amount * Eigen::Map<const Vec3>(kMotionSubspace[static_cast<int>(kind)]);
+}
+
+// v x (S qd): the velocity-product acceleration of a link's own joint rate.
+Vec3 joint_rate_product(DofKind kind, const Vec3& v, double qd) {
+  return cross_motion(v, along_joint(kind, qd));
+}
+
+// sum += i and sum += f, entry by entry: in ABA's leaf-to-root chain, where the parent's entries
+// are read back one at a time, a vector store would be loaded in pieces, or scalar stores as a
+// vector, and either stalls the chain.
+void add_entrywise(const SymmetricInertia& i, Mat3& sum) {
+  sum(0, 0) += i.angular;
+  sum(0, 1) += i.beta.x();
+  sum(0, 2) += i.beta.y();
+  sum(1, 0) += i.beta.x();
+  sum(2, 0) += i.beta.y();
+  sum(1, 1) += i.linear.xx;
+  sum(1, 2) += i.linear.xz;
+  sum(2, 1) += i.linear.xz;
+  sum(2, 2) += i.linear.zz;
+}
+void add_entrywise(const Vec3& f, Vec3& sum) {
+  sum[0] += f[0];
+  sum[1] += f[1];
+  sum[2] += f[2];
 }
 
 // Featherstone's trick: the world accelerates upward at g instead of gravity pulling every body.
@@ -55,28 +99,29 @@ DynamicsData::DynamicsData(const Model& model) {
   acc.assign(n, Vec3::Zero());
   force.assign(n, Vec3::Zero());
   pa.assign(n, Vec3::Zero());
-  u_col.assign(n, Vec3::Zero());
   articulated.assign(n, Mat3::Zero());
-  d.assign(n, 0.0);
-  u.assign(n, 0.0);
+  qdd_at_rest_parent.assign(n, 0.0);
+  qdd_per_parent_acc.assign(n, Vec3::Zero());
   f_ext.assign(n, Vec3::Zero());
 }
 
 void forward_kinematics(const Model& model, const VecX& q, const VecX& qd, DynamicsData& data) {
   const auto& links = model.links();
   const bool moving = qd.size() == static_cast<Eigen::Index>(links.size());
+  // The placements first, in a loop of their own: their sincos calls are independent of each
+  // other, and out of the chain below, which then keeps its values in registers across links.
+  for (size_t i = 0; i < links.size(); ++i) data.to_parent[i] = placement_at(links[i], q[i]);
   for (size_t i = 0; i < links.size(); ++i) {
     const Link& link = links[i];
-    data.to_parent[i] = link.placement * joint_motion(link.kind, q[i]);
-    Vec3 v = Vec3::Zero();
+    const Transform2& to_parent = data.to_parent[i];
+    const Vec3 joint_velocity = along_joint(link.kind, moving ? qd[i] : 0.0);
     if (link.parent >= 0) {
-      data.to_world[i] = data.to_world[link.parent] * data.to_parent[i];
-      v = data.to_parent[i].motion_to_child(data.velocity[link.parent]);
+      data.to_world[i] = data.to_world[link.parent] * to_parent;
+      data.velocity[i] = to_parent.motion_to_child(data.velocity[link.parent]) + joint_velocity;
     } else {
-      data.to_world[i] = data.to_parent[i];
+      data.to_world[i] = to_parent;
+      data.velocity[i] = joint_velocity;
     }
-    if (moving) v[axis(link.kind)] += qd[i];
-    data.velocity[i] = v;
   }
 }
 
@@ -88,12 +133,11 @@ void inverse_dynamics(const Model& model, const VecX& q, const VecX& qd, const V
   const int n = static_cast<int>(links.size());
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
     const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
-    Vec3 s_qd = Vec3::Zero();
-    s_qd[k] = qd.size() == n ? qd[i] : 0.0;
-    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + cross_motion(data.velocity[i], s_qd);
-    a[k] += qdd[i];
+    const double rate = qd.size() == n ? qd[i] : 0.0;
+    const Vec3 a = data.to_parent[i].motion_to_child(a_parent) +
+                   joint_rate_product(link.kind, data.velocity[i], rate) +
+                   along_joint(link.kind, qdd[i]);
     data.acc[i] = a;
     const Vec3 momentum = link.inertia * data.velocity[i];
     data.force[i] = link.inertia * a + cross_force(data.velocity[i], momentum) - data.f_ext[i];
@@ -124,40 +168,83 @@ void forward_dynamics_at_kinematics(const Model& model, const VecX& qd, const Ve
   gather_external_forces(forces, data);
   const auto& links = model.links();
   const int n = static_cast<int>(links.size());
+  const Vec3 world_acc = world_acceleration(model);
   // Pass 1: velocity-product accelerations and bias forces of each link alone.
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    Vec3 s_qd = Vec3::Zero();
-    s_qd[axis(link.kind)] = qd[i];
-    data.bias_acc[i] = cross_motion(data.velocity[i], s_qd);
+    const Vec3& v = data.velocity[i];
+    data.bias_acc[i] = joint_rate_product(link.kind, v, qd[i]);
     data.articulated[i] = link.inertia;
-    data.pa[i] = cross_force(data.velocity[i], link.inertia * data.velocity[i]) - data.f_ext[i];
+    data.pa[i] = cross_force(v, link.inertia * v) - data.f_ext[i];
   }
-  // Pass 2: articulated inertias and bias forces, leaves to root.
+  // Pass 2: articulated inertias and bias forces, leaves to root. Each link also keeps what
+  // pass 3 needs to find its qdd from its parent's acceleration a_p alone:
+  //   qdd = (u - Uᵀ (X a_p + c)) d = (u - Uᵀ c) d - (d Xᵀ U)ᵀ a_p,
+  // with Xᵀ U = force_to_parent(U), so that pass 3's chain is one dot product a link.
   for (int i = n - 1; i >= 0; --i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
+    const Transform2& x = data.to_parent[i];
     const Mat3& ia = data.articulated[i];
-    data.u_col[i] = ia.col(k);
-    data.d[i] = 1.0 / ia(k, k);  // kept inverted: one division a link instead of eleven
-    data.u[i] = tau[i] - data.pa[i][k];
+    const Vec3& pa = data.pa[i];
+    const Vec3& c = data.bias_acc[i];
+    if (link.kind == DofKind::hinge) {
+      // S = e0, so U = Iᴬ e0 and d = 1 / Iᴬ(0, 0); Iᴬ - U d Uᵀ then has row and column 0 zero:
+      // only its 2x2 linear block G is left to reduce and hand on. Element by element, not as
+      // Eigen expressions: this is the chain from a foot up to the root, and a vector load of
+      // entries just stored one by one (by the child's step) stalls it.
+      const double u0 = ia(0, 0), u1 = ia(1, 0), u2 = ia(2, 0);
+      const double d = 1.0 / u0;
+      const double u = tau[i] - pa[0];
+      data.qdd_at_rest_parent[i] = (u - u1 * c[1] - u2 * c[2]) * d;  // c = (0, c_x, c_z)
+      data.qdd_per_parent_acc[i] = d * x.force_to_parent({u0, u1, u2});
+      if (link.parent < 0) continue;
+      const double ud = u * d;
+      const Symmetric2 g{ia(1, 1) - u1 * u1 * d, ia(1, 2) - u1 * u2 * d, ia(2, 2) - u2 * u2 * d};
+      const Vec2 g_c = g * Vec2(c[1], c[2]);
+      // pa + (Iᴬ - U d Uᵀ) c + U d u; its moment pa[0] + Iᴬ(0, 0) d u is pa[0] + u = tau.
+      const Vec3 pa_to_parent =
+          x.force_to_parent({tau[i], pa[1] + g_c.x() + u1 * ud, pa[2] + g_c.y() + u2 * ud});
+      // inertia_to_parent of [[0, 0], [0, G]]: G_A = R G Rᵀ, top = G_A p, corner = p.top.
+      const Symmetric2 g_a = x.rotate(g);
+      const Vec2 p(x.origin.y(), -x.origin.x());
+      const Vec2 top = g_a * p;
+      add_entrywise({p.x() * top.x() + p.y() * top.y(), top, g_a},
+                    data.articulated[link.parent]);
+      add_entrywise(pa_to_parent, data.pa[link.parent]);
+      continue;
+    }
+    // A slide (the floating base's massless x and z): the general step, its Iᴬ read entry by
+    // entry too, since its child, the base's hinge, has just stored them so.
+    const int k = axis(link.kind);
+    const Vec3 U(ia(0, k), ia(1, k), ia(2, k));
+    const double d = 1.0 / U[k];  // kept inverted: one division a link instead of eleven
+    const double u = tau[i] - pa[k];
+    data.qdd_at_rest_parent[i] = (u - U.dot(c)) * d;
+    data.qdd_per_parent_acc[i] = d * x.force_to_parent(U);
     if (link.parent < 0) continue;
-    const Vec3& U = data.u_col[i];
-    const Mat3 ia_reduced = ia - (U * data.d[i]) * U.transpose();
-    const Vec3 pa_reduced = data.pa[i] + ia_reduced * data.bias_acc[i] + U * (data.u[i] * data.d[i]);
-    data.articulated[link.parent] += data.to_parent[i].inertia_to_parent(ia_reduced);
-    data.pa[link.parent] += data.to_parent[i].force_to_parent(pa_reduced);
+    const Vec3 dU = d * U;
+    const SymmetricInertia reduced{ia(0, 0) - dU[0] * U[0],
+                                   Vec2(ia(1, 0) - dU[1] * U[0], ia(2, 0) - dU[2] * U[0]),
+                                   {ia(1, 1) - dU[1] * U[1], ia(2, 1) - dU[2] * U[1],
+                                    ia(2, 2) - dU[2] * U[2]}};
+    // pa + (Iᴬ - U d Uᵀ) c + U d u, with c = (0, c_x, c_z) as for every joint kind.
+    const Vec2 reduced_c = reduced.linear * Vec2(c[1], c[2]);
+    const Vec3 pa_reduced(pa[0] + reduced.beta.dot(Vec2(c[1], c[2])) + dU[0] * u,
+                          pa[1] + reduced_c.x() + dU[1] * u, pa[2] + reduced_c.y() + dU[2] * u);
+    add_entrywise(x.inertia_to_parent(reduced), data.articulated[link.parent]);
+    add_entrywise(x.force_to_parent(pa_reduced), data.pa[link.parent]);
   }
   // Pass 3: accelerations, root to leaves.
   qdd.resize(n);
   for (int i = 0; i < n; ++i) {
     const Link& link = links[i];
-    const int k = axis(link.kind);
-    const Vec3 a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acceleration(model);
-    Vec3 a = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i];
-    qdd[i] = (data.u[i] - data.u_col[i].dot(a)) * data.d[i];
-    a[k] += qdd[i];
-    data.acc[i] = a;
+    const Vec3& a_parent = link.parent >= 0 ? data.acc[link.parent] : world_acc;
+    const Vec3& gain = data.qdd_per_parent_acc[i];
+    const double qdd_i = data.qdd_at_rest_parent[i] - gain[0] * a_parent[0] -
+                         gain[1] * a_parent[1] - gain[2] * a_parent[2];
+    data.acc[i] = data.to_parent[i].motion_to_child(a_parent) + data.bias_acc[i] +
+                  along_joint(link.kind, qdd_i);
+    qdd[i] = qdd_i;
   }
 }
 
