@@ -230,23 +230,6 @@ void FixedStepIntegrator::factorise(double g) {
   if (!use_cholesky_) lu_.compute(reduced_);
 }
 
-// L Lᵀ x = b by substitution on the factor's storage (lower triangle): for a 9 x 9 matrix these
-// loops are a fifth of the time of Eigen's general triangular solver.
-void FixedStepIntegrator::solve_cholesky(const VecX& b, VecX& x) const {
-  const MatX& l = cholesky_.matrixLLT();
-  const Eigen::Index n = b.size();
-  x = b;
-  for (Eigen::Index c = 0; c < n; ++c) {  // L y = b, column by column
-    x[c] /= l(c, c);
-    for (Eigen::Index r = c + 1; r < n; ++r) x[r] -= l(r, c) * x[c];
-  }
-  for (Eigen::Index r = n - 1; r >= 0; --r) {  // Lᵀ x = y, row r of Lᵀ is column r of L
-    double sum = x[r];
-    for (Eigen::Index k = r + 1; k < n; ++k) sum -= l(k, r) * x[k];
-    x[r] = sum / l(r, r);
-  }
-}
-
 void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz,
                                       VecX& kq, VecX& kv, VecX& kz) {
   const StiffJacobian& j = jacobian_;
@@ -256,7 +239,7 @@ void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, 
   rhs_.noalias() += g * (j.tau_q * rq);
   rhs_.noalias() += g * (j.tau_z * w_);
   if (use_cholesky_)
-    solve_cholesky(rhs_, kv);
+    kv = cholesky_.solve(rhs_);
   else
     kv = lu_.solve(rhs_);
   kq = rq + g * kv;

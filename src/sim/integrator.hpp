@@ -74,8 +74,6 @@ class FixedStepIntegrator {
   void prepare_reduction();
   /// Factorises the reduced matrix of W = I - g J (g = γ h) for the current jacobian_.
   void factorise(double g);
-  /// reduced_ x = b with the Cholesky factor.
-  void solve_cholesky(const VecX& b, VecX& x) const;
   /// Solves W (kq, kv, kz) = (rq, rv, rz) with the last factorisation.
   void solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz, VecX& kq, VecX& kv,
                    VecX& kz);
