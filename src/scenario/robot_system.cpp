@@ -18,7 +18,9 @@ RobotSystem::RobotSystem(RobotSetup setup)
       forces_(layout_.points.size() + setup_.pushes.size()),
       samples_(setup_.trajectory ? setup_.trajectory->columns() : 0),
       point_jacobian_(2, setup_.model->nq()),
-      direction_(setup_.model->nq()) {
+      direction_(setup_.model->nq()),
+      kinematics_q_(VecX::Zero(setup_.model->nq())),
+      kinematics_qd_(VecX::Zero(setup_.model->nq())) {
   std::stable_sort(setup_.signals.begin(), setup_.signals.end(),
                    [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
   for (const auto& e : setup_.signals) event_times_.push_back(e.time_s);
@@ -35,6 +37,16 @@ RobotSystem::RobotSystem(RobotSetup setup)
     for (double t : setup_.trajectory->time_s()) event_times_.push_back(t);
   std::sort(event_times_.begin(), event_times_.end());
   event_times_.erase(std::unique(event_times_.begin(), event_times_.end()), event_times_.end());
+}
+
+// One step of rosenbrock2 asks for the kinematics of one state three or four times (the guards
+// at a step's end, the Jacobian and the rates at the next one's start): they are computed once.
+void RobotSystem::kinematics_at(const SimState& state) {
+  if (kinematics_valid_ && state.q == kinematics_q_ && state.qd == kinematics_qd_) return;
+  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  kinematics_q_ = state.q;
+  kinematics_qd_ = state.qd;
+  kinematics_valid_ = true;
 }
 
 // Contact forces and the pushes whose flag is on.
@@ -96,7 +108,7 @@ void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& 
   const Model& model = *setup_.model;
   std::span<double> zd(zdot.data(), static_cast<size_t>(zdot.size()));
   servo_torques(t, state, zd, nullptr);
-  forward_kinematics(model, state.q, state.qd, data_);
+  kinematics_at(state);
   if (setup_.ground) {
     contact_forces(layout_, setup_.contact, contact_state_, state.mode, data_,
                    std::span<const double>(state.z.data(), state.z.size()), zd, contact_out_);
@@ -107,7 +119,7 @@ void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& 
 
 bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) {
   const Model& model = *setup_.model;
-  forward_kinematics(model, state.q, state.qd, data_);
+  kinematics_at(state);
   mass_matrix_at_kinematics(model, jacobian.mass, data_);
   jacobian.clear_stiffness();
   if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
@@ -132,7 +144,7 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
 }
 
 void RobotSystem::guards(const SimState& state, std::span<double> g) {
-  forward_kinematics(*setup_.model, state.q, VecX(), data_);
+  kinematics_at(state);
   for (int p = 0; p < contact_state_.points; ++p)
     g[p] = contact_guard_m(layout_, contact_state_, setup_.contact.plane, state.mode, data_, p);
 }
@@ -142,7 +154,7 @@ int RobotSystem::guard_direction(int guard, const SimState& state) const {
 }
 
 void RobotSystem::apply_guard(int guard, SimState& state) {
-  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  kinematics_at(state);
   apply_contact_crossing(layout_, contact_state_, setup_.contact.plane, guard, data_, state.mode,
                          std::span<double>(state.z.data(), state.z.size()));
 }
@@ -159,7 +171,7 @@ void RobotSystem::apply_events_at(double time_s, SimState& state) {
     if (p.end_s == time_s) state.mode[push_mode_offset() + i] = 0;
   }
   if (!setup_.ground) return;
-  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  kinematics_at(state);
   for (const auto& e : setup_.signals)
     if (e.time_s == time_s)
       set_contact_signal(layout_, contact_state_, setup_.contact.plane, e.foot, e.on, data_,
@@ -169,14 +181,14 @@ void RobotSystem::apply_events_at(double time_s, SimState& state) {
 
 bool RobotSystem::after_step(SimState& state) {
   if (!setup_.ground || !setup_.contact.coulomb_mu) return false;
-  forward_kinematics(*setup_.model, state.q, state.qd, data_);
+  kinematics_at(state);
   return relatch_slipping_anchors(layout_, setup_.contact, contact_state_, state.mode, data_,
                            std::span<double>(state.z.data(), state.z.size()));
 }
 
 std::string RobotSystem::check_state(const SimState& state) {
   const Model& model = *setup_.model;
-  forward_kinematics(model, state.q, state.qd, data_);
+  kinematics_at(state);
   const double kinetic = kinetic_energy(model, data_);
   if (kinetic > setup_.limits.max_kinetic_J)
     return fmt::format("kinetic energy {:.4g} J exceeds the limit {:.4g} J (runaway)", kinetic,
@@ -209,6 +221,7 @@ SimState RobotSystem::initial_state(double time_s, const VecX& q, const VecX& qd
     for (const auto& e : setup_.signals)
       if (e.time_s <= time_s) state.mode[contact_state_.signal(e.foot)] = e.on ? 1 : 0;
     forward_kinematics(*setup_.model, q, qd, data_);
+    kinematics_valid_ = false;  // data_ holds q, qd, not a state's
     settle_initial_contacts(layout_, contact_state_, setup_.contact.plane, data_, state.mode, z);
   }
   return state;
@@ -229,7 +242,7 @@ void RobotSystem::evaluate(double t, const SimState& state, RobotOutputs& out) {
   VecX zdot_scratch = VecX::Zero(nz());  // logging only, not the step loop
   std::span<double> zd(zdot_scratch.data(), zdot_scratch.size());
   servo_torques(t, state, zd, &out);
-  forward_kinematics(model, state.q, state.qd, data_);
+  kinematics_at(state);
   if (setup_.ground)
     contact_forces(layout_, setup_.contact, contact_state_, state.mode, data_,
                    std::span<const double>(state.z.data(), state.z.size()), zd, out.contact);

@@ -119,6 +119,8 @@ class RobotSystem final : public System {
   ServoCommand servo_command(size_t s, const SimState& state) const;
   void servo_torques(double t, const SimState& state, std::span<double> zdot, RobotOutputs* out);
   void gather_forces(const SimState& state, const ContactOutput& contact);
+  /// forward_kinematics of the state's q, qd into data_, unless data_ holds them already.
+  void kinematics_at(const SimState& state);
   int push_mode_offset() const { return setup_.ground ? contact_state_.mode_size() : 0; }
 
   RobotSetup setup_;
@@ -133,6 +135,9 @@ class RobotSystem final : public System {
   std::vector<TrajectorySample> samples_;
   Eigen::Matrix<double, 2, Eigen::Dynamic> point_jacobian_;  ///< stiff_jacobian scratch
   VecX direction_;
+  // data_'s placements and velocities are those of this q, qd (when valid): see kinematics_at.
+  VecX kinematics_q_, kinematics_qd_;
+  bool kinematics_valid_ = false;
 };
 
 }  // namespace bipedsim
