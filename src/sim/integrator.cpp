@@ -35,15 +35,17 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
       a1_(VecX::Zero(nq)), a2_(VecX::Zero(nq)), a3_(VecX::Zero(nq)), a4_(VecX::Zero(nq)),
       v2_(VecX::Zero(nq)), v3_(VecX::Zero(nq)), v4_(VecX::Zero(nq)),
       zd1_(VecX::Zero(nz)), zd2_(VecX::Zero(nz)), zd3_(VecX::Zero(nz)), zd4_(VecX::Zero(nz)),
-      stage_(nq, nz) {
+      stage_(nq, nz),
+      // Sized here, not assigned below: Eigen's LLT(size) leaves its info flag unset, and
+      // copying an unset enum is undefined behaviour (UBSan reports it).
+      cholesky_(kind == IntegratorKind::rosenbrock2 ? nq : 0),
+      lu_(kind == IntegratorKind::rosenbrock2 ? nq : 0) {
   if (kind != IntegratorKind::rosenbrock2) return;
   jacobian_ = StiffJacobian(nq, nz);
   reduced_ = stiffness2_ = stiffness3_ = MatX::Zero(nq, nq);
   rows_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
   cols_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
   coupling_ = MatX::Zero(nz, nq);
-  cholesky_ = Eigen::LLT<MatX>(nq);
-  lu_ = Eigen::PartialPivLU<MatX>(nq);
   for (VecX* v : {&k1q_, &k1v_, &k2q_, &k2v_, &rhs_}) *v = VecX::Zero(nq);
   for (VecX* v : {&k1z_, &k2z_, &w_}) *v = VecX::Zero(nz);
 }
