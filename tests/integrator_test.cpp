@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "allocation_counter.hpp"
@@ -175,6 +176,43 @@ TEST(Rosenbrock2, KeepsOneLinearisationThroughAGridStepsSubsteps) {
   EXPECT_LT((s.q - exact.q).norm(), 1e-4);
   std::printf("10 grid steps: %ld Jacobians, error %.2e\n", system.jacobians,
               (s.q - exact.q).norm());
+}
+
+/// q'' = u(t), u a step from 0 to 1 at a scheduled event t = 1 (right-continuous, as a servo's
+/// desired rate at a trajectory knot): q = (t - 1)² / 2 after it.
+class KnotForcing final : public System {
+ public:
+  int nq() const override { return 1; }
+  void derivatives(double t, const SimState&, VecX& qdd, VecX&) override {
+    qdd[0] = t >= 1.0 ? 1.0 : 0.0;
+  }
+  double next_event_time(double after_s) const override {
+    return after_s < 1.0 ? 1.0 : std::numeric_limits<double>::infinity();
+  }
+};
+
+TEST(StepEnd, AStepEndingAtAKnotSeesTheSegmentItIntegrates) {
+  // Grid steps of 0.3 s: the third ends at 0.9, a step of 0.1 s ends at the knot, the rest lie
+  // after it. Evaluated at t + h itself, the end stage of the step ending at the knot saw the
+  // next segment's u = 1: an error of h/6 = 0.017 m/s in RK4's qd there, h/2 in ROS2's, carried
+  // to the end. At step_end_time (the double before) it sees u = 0 as the step's interval does.
+  // RK4 and ROS2 (Heun's method for this J) integrate the quadratic after the knot exactly:
+  // what is left is round-off.
+  for (IntegratorKind kind : {IntegratorKind::rk4, IntegratorKind::rosenbrock2}) {
+    KnotForcing system;
+    SimState s(1, 0);
+    SimOptions o;
+    o.integrator = kind;
+    o.dt_s = 0.3;
+    o.duration_s = 1.5;
+    o.output_rate_hz = 1.0 / 0.3;
+    const SimResult r = simulate(system, s, o, {});
+    ASSERT_TRUE(r.completed) << r.message;
+    EXPECT_NEAR(s.qd[0], 0.5, 1e-12) << to_string(kind);
+    EXPECT_NEAR(s.q[0], 0.125, 1e-12) << to_string(kind);
+  }
+  EXPECT_LT(step_end_time(0.9, 0.1), 1.0);
+  EXPECT_EQ(std::nextafter(step_end_time(0.9, 0.1), 2.0), 1.0);
 }
 
 // The paper's biped standing in the ground at a state where every PID is busy.

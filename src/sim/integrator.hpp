@@ -40,7 +40,8 @@ std::string_view to_string(IntegratorKind kind);
 IntegratorKind parse_integrator_kind(std::string_view name);
 
 /// Error control of rosenbrock2 inside each step (off when rtol is 0): the step is split into
-/// substeps whose estimated local error (max over q and qd) is at most atol + rtol |x|.
+/// substeps whose estimated local error (max over q and qd; the embedded first-order solution's
+/// difference, filtered by W⁻¹) is at most atol + rtol |x|.
 struct ErrorControl {
   double rtol = 0.0;
   double atol = 1e-6;
@@ -84,7 +85,7 @@ class FixedStepIntegrator {
   VecX v2_, v3_, v4_;  // qd at the stages 2..4 (q' of those stages)
   VecX zd1_, zd2_, zd3_, zd4_;
   SimState stage_;
-  // rosenbrock2: the linearisation, the reduced matrix and its LU, the stage increments.
+  // rosenbrock2: the linearisation, the reduced matrix and its factorisation, the stage increments.
   StiffJacobian jacobian_;
   SimState linearised_at_;  // the state jacobian_ belongs to (empty: none yet)
   bool linearisation_current_ = false;  // jacobian_ may serve steps after linearised_at_
@@ -97,6 +98,7 @@ class FixedStepIntegrator {
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
   VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_, w_;
+  VecX error_q_, error_v_, error_z_;  // the filtered error estimate W⁻¹ h/2 (k1 + k2)
 };
 
 }  // namespace bipedsim

@@ -5,6 +5,7 @@
 //
 // derivatives() may use scratch the system owns (it is not const), but must not keep any state
 // between calls that changes its result: the whole state is the SimState.
+#include <cmath>
 #include <limits>
 #include <span>
 #include <string>
@@ -40,6 +41,15 @@ struct StiffJacobian {
   }
 };
 
+/// The time at which an integrator evaluates the end of a step from t of length dt: the last
+/// double before t + dt. A step never crosses a scheduled event but may end at one, where the
+/// rates jump (a trajectory knot: the servo's desired rate); its end stage must see the rates of
+/// the interval it integrates (the left limit), which differ from those at t + dt by a time of
+/// one ulp wherever the rates are continuous. Evaluated at t + dt itself, a step ending at a
+/// knot saw the next segment's slope: an O(1) error in the end rates that the error control of
+/// rosenbrock2 answered with rejection after rejection before every knot.
+inline double step_end_time(double t, double dt) { return std::nextafter(t + dt, t); }
+
 /// A continuous-time system: the right-hand side of the ODE a run integrates.
 class System {
  public:
@@ -49,6 +59,9 @@ class System {
   /// Number of extra continuous states (size of z).
   virtual int nz() const { return 0; }
   /// Writes qdd (size nq) and zdot (size nz), both preallocated by the caller; must not allocate.
+  /// At a scheduled event time t the rates are those after it (the right limit, as a trajectory
+  /// knot gives the slope of the segment that starts there); a step ending at such a time asks
+  /// for its end rates at step_end_time() just before it.
   virtual void derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) = 0;
   /// Fills `jacobian` (sized for this system) at this state and returns true; must not allocate.
   /// The default returns false: the integrators then difference derivatives() instead (with the
