@@ -30,6 +30,31 @@ IntegratorKind parse_integrator_kind(std::string_view name) {
                    "'; expected semi_implicit_euler, rk4, rosenbrock2 or cvode");
 }
 
+void SparseEntries::reserve(Eigen::Index rows_count, Eigen::Index cols_count) {
+  const auto n = static_cast<std::size_t>(rows_count * cols_count);
+  rows.assign(n, 0);
+  cols.assign(n, 0);
+  values.assign(n, 0.0);
+  count = 0;
+}
+
+void SparseEntries::gather(const MatX& m, int column_offset) {
+  const double* data = m.data();
+  std::size_t k = count;
+  for (int c = 0; c < static_cast<int>(m.cols()); ++c, data += m.rows())
+    for (int r = 0; r < static_cast<int>(m.rows()); ++r)
+      if (data[r] != 0.0) {
+        rows[k] = r;
+        cols[k] = c + column_offset;
+        values[k++] = data[r];
+      }
+  count = k;
+}
+
+void SparseEntries::multiply_add(double a, const VecX& x, VecX& y) const {
+  for (std::size_t k = 0; k < count; ++k) y[rows[k]] += a * values[k] * x[cols[k]];
+}
+
 FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
     : kind_(kind),
       a1_(VecX::Zero(nq)), a2_(VecX::Zero(nq)), a3_(VecX::Zero(nq)), a4_(VecX::Zero(nq)),
@@ -45,9 +70,12 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
   reduced_ = stiffness2_ = stiffness3_ = MatX::Zero(nq, nq);
   rows_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
   cols_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
-  coupling_ = MatX::Zero(nz, nq);
+  mass_and_load_ = MatX::Zero(nq, 2 * nq);
+  integral_forces_.reserve(nq, nz);
+  integral_rates_.reserve(nz, 2 * nq);
   for (VecX* v : {&k1q_, &k1v_, &k2q_, &k2v_, &rhs_, &error_q_, &error_v_}) *v = VecX::Zero(nq);
-  for (VecX* v : {&k1z_, &k2z_, &w_, &error_z_}) *v = VecX::Zero(nz);
+  for (VecX* v : {&k1z_, &k2z_, &error_z_}) *v = VecX::Zero(nz);
+  stacked_ = VecX::Zero(2 * nq);
 }
 
 void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
@@ -174,10 +202,12 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
 
 // W = I - g J with J = [[0, I, 0], [M⁻¹Kq, M⁻¹Kv, M⁻¹Kz], [Zq, Zv, 0]]. Its three block rows,
 //   kq = rq + g kv,   M kv - g (Kq kq + Kv kv + Kz kz) = M rv,   kz = rz + g (Zq kq + Zv kv),
-// reduce to one nq x nq system in kv: with C = g (Zv + g Zq) and w = rz + g Zq rq,
-//   (M - g Kv - g² Kq - g Kz C) kv = M rv + g Kq rq + g Kz w,   kz = w + C kv.
-// The matrix is a polynomial in g, M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq: its coefficients are
-// made once a linearisation (prepare_reduction), and each step's g only sums them.
+// reduce to one nq x nq system in kv (substituting the first and the last into the middle):
+//   (M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq) kv = M rv + g (Kq + g Kz Zq) rq + g Kz rz.
+// The matrix is a polynomial in g: its coefficients are made once a linearisation
+// (prepare_reduction), and each step's g only sums them. A solve is then three products:
+// [M | Kq + g Kz Zq] by (rv, g rq), Kz by g rz, and [Zq | Zv] by (kq, kv) for kz; the last two
+// over their nonzeros only (SparseEntries), which are a few percent of their entries.
 namespace {
 
 // out += a bᵀ over the nonzero entries of a and b only (their indices gathered into the scratch
@@ -218,11 +248,19 @@ void FixedStepIntegrator::prepare_reduction() {
   // the servos' and the ground's gains are), and only where it succeeds (positive definite).
   symmetric_ = symmetric(j.mass) && symmetric(j.tau_v) && symmetric(stiffness2_) &&
                symmetric(stiffness3_);
+  const Eigen::Index nq = j.mass.rows();
+  mass_and_load_.leftCols(nq) = j.mass;
+  integral_forces_.clear();
+  integral_forces_.gather(j.tau_z, 0);
+  integral_rates_.clear();
+  integral_rates_.gather(j.zdot_q, 0);
+  integral_rates_.gather(j.zdot_v, static_cast<int>(nq));
 }
 
 void FixedStepIntegrator::factorise(double g) {
   const StiffJacobian& j = jacobian_;
-  coupling_ = g * (j.zdot_v + g * j.zdot_q);
+  const Eigen::Index nq = j.mass.rows();
+  mass_and_load_.rightCols(nq) = j.tau_q + g * stiffness3_;
   reduced_ = j.mass - g * j.tau_v - (g * g) * (stiffness2_ + g * stiffness3_);
   use_cholesky_ = false;
   if (symmetric_) {
@@ -234,19 +272,20 @@ void FixedStepIntegrator::factorise(double g) {
 
 void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, const VecX& rz,
                                       VecX& kq, VecX& kv, VecX& kz) {
-  const StiffJacobian& j = jacobian_;
-  w_ = rz;
-  w_.noalias() += g * (j.zdot_q * rq);
-  rhs_.noalias() = j.mass * rv;
-  rhs_.noalias() += g * (j.tau_q * rq);
-  rhs_.noalias() += g * (j.tau_z * w_);
+  const Eigen::Index nq = rq.size();
+  stacked_.head(nq) = rv;
+  stacked_.tail(nq) = g * rq;
+  rhs_.noalias() = mass_and_load_ * stacked_;
+  integral_forces_.multiply_add(g, rz, rhs_);
   if (use_cholesky_)
     kv = cholesky_.solve(rhs_);
   else
     kv = lu_.solve(rhs_);
   kq = rq + g * kv;
-  kz = w_;
-  kz.noalias() += coupling_ * kv;
+  stacked_.head(nq) = kq;
+  stacked_.tail(nq) = kv;
+  kz = rz;
+  integral_rates_.multiply_add(g, stacked_, kz);
 }
 
 // ROS2: W k1 = f(t, x);  W k2 = f(t + h, x + h k1) - 2 k1;  x+ = x + 3/2 h k1 + 1/2 h k2.

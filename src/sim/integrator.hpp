@@ -48,6 +48,23 @@ struct ErrorControl {
   bool enabled() const { return rtol > 0.0; }
 };
 
+/// The nonzero entries of a matrix, for products with matrices that are mostly zeros (the
+/// integrals' rows and columns of a Jacobian: a servo's couples one joint, a contact point's a
+/// few coordinates). Its storage is sized for a whole matrix once, so gathering never allocates.
+struct SparseEntries {
+  std::vector<int> rows, cols;
+  std::vector<double> values;
+  std::size_t count = 0;  // the entries held: the first `count` of each list
+  /// Room for every entry of a rows_count x cols_count matrix; none held.
+  void reserve(Eigen::Index rows_count, Eigen::Index cols_count);
+  void clear() { count = 0; }
+  /// Adds the nonzero entries of m, its columns shifted right by column_offset (so that blocks
+  /// side by side, [A | B], are two calls).
+  void gather(const MatX& m, int column_offset);
+  /// y += a S x.
+  void multiply_add(double a, const VecX& x, VecX& y) const;
+};
+
 /// A fixed-step integrator for one system's sizes.
 class FixedStepIntegrator {
  public:
@@ -90,14 +107,18 @@ class FixedStepIntegrator {
   SimState linearised_at_;  // the state jacobian_ belongs to (empty: none yet)
   bool linearisation_current_ = false;  // jacobian_ may serve steps after linearised_at_
   SimState rates_at_;  // the state a1_, zd1_ hold the rates of (empty: none yet)
-  MatX reduced_, coupling_;  // reduced_ = M - g Kv - g² Kq - g Kz C, coupling_ C = g (Zv + g Zq)
+  MatX reduced_;  // M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq
   MatX stiffness2_, stiffness3_;  // Kq + Kz Zv and Kz Zq: reduced_ = M - g Kv - g² (these, g³)
+  MatX mass_and_load_;  // [M | Kq + g Kz Zq]: the right-hand side's matrix on (rv, g rq)
+  SparseEntries integral_forces_;  // Kz's nonzeros
+  SparseEntries integral_rates_;   // [Zq | Zv]'s nonzeros: kz = rz + g [Zq | Zv] (kq, kv)
   bool symmetric_ = false;  // M, Kv and both of these are symmetric: Cholesky may apply
   std::vector<int> rows_, cols_;  // scratch of prepare_reduction's sparse products
   Eigen::LLT<MatX> cholesky_;
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
-  VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_, w_;
+  VecX k1q_, k1v_, k1z_, k2q_, k2v_, k2z_, rhs_;
+  VecX stacked_;  // (rv, g rq), then (kq, kv): the stacked operands of solve_stage
   VecX error_q_, error_v_, error_z_;  // the filtered error estimate W⁻¹ h/2 (k1 + k2)
 };
 
