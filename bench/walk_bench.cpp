@@ -79,8 +79,8 @@ struct BenchOptions {
 
 std::vector<std::string> default_integrators() {
   return {"cvode:rtol=1e-6", "cvode:rtol=1e-8", "rk4:dt=2e-5", "semi_implicit_euler:dt=1e-5",
-          "rosenbrock2:dt=1e-3,2e-3", "rosenbrock2:dt=2e-3,5e-3:rtol=3e-2:atol=3e-3",
-          "rosenbrock2:dt=2e-3,3e-3:rtol=1e-1:atol=1e-2", "rosenbrock2:dt=2e-3:rtol=2e-1:atol=2e-2"};
+          "rosenbrock2:dt=1e-3,2e-3", "rosenbrock2:dt=2e-3:rtol=3e-2:atol=3e-3",
+          "rosenbrock2:dt=2e-3,3e-3:rtol=1e-1:atol=1e-2", "rosenbrock2:dt=3e-3:rtol=3e-1,5e-1:atol=1e-2"};
 }
 
 void print_usage() {

@@ -192,8 +192,8 @@ double max_joint_difference(const Model& model, const WalkSamples& run, const Wa
 
 // Accuracy on the whole walk (issue 7, item 2), against CVODE at rtol 1e-9 (which agrees with
 // rtol 1e-10 to 1.5e-9 rad, measured): the scenario's default CVODE (rtol 1e-6) within 1e-4 rad
-// (measured 2.9e-6) and rosenbrock2 with the README's error control within the issue's 1e-3 rad
-// (measured 4.0e-4). The walk is determined this well only because a point lifts off 0.1 µm above
+// (measured 2.9e-6) and rosenbrock2 with the README's error control (3 ms grid, rtol 0.1) and on
+// a 2 ms grid within the issue's 1e-3 rad (measured 5.3e-4 and 2.8e-4). The walk is determined this well only because a point lifts off 0.1 µm above
 // the ground, not at it (kLiftoffHeight_m): before that band a toe chattered on round-off, and
 // CVODE at rtol 1e-6 took other branches than the reference, 9.8e-4 rad away.
 TEST(PaperWalk, IntegratorsAgreeWithTheReference) {
@@ -201,17 +201,22 @@ TEST(PaperWalk, IntegratorsAgreeWithTheReference) {
   const WalkSamples reference = walk_samples("{type: cvode, rtol: 1.0e-9, atol: 1.0e-12}");
   const WalkSamples cvode = walk_samples("{type: cvode, rtol: 1.0e-6, atol: 1.0e-9}");
   const WalkSamples rosenbrock =
+      walk_samples("{type: rosenbrock2, dt_s: 3.0e-3, rtol: 0.1, atol: 0.01}");
+  const WalkSamples rosenbrock_2ms =
       walk_samples("{type: rosenbrock2, dt_s: 2.0e-3, rtol: 0.1, atol: 0.01}");
-  for (const WalkSamples* w : {&reference, &cvode, &rosenbrock})
+  for (const WalkSamples* w : {&reference, &cvode, &rosenbrock, &rosenbrock_2ms})
     ASSERT_TRUE(w->result.completed) << w->result.message;
   const double cvode_error = max_joint_difference(model, cvode, reference);
   const double rosenbrock_error = max_joint_difference(model, rosenbrock, reference);
+  const double rosenbrock_2ms_error = max_joint_difference(model, rosenbrock_2ms, reference);
   std::printf("max joint difference from cvode rtol 1e-9: cvode rtol 1e-6 %.2e rad (%lld events), "
-              "rosenbrock2 %.2e rad (%lld events; reference %lld)\n",
+              "rosenbrock2 3 ms %.2e rad (%lld events), 2 ms %.2e rad; reference %lld events\n",
               cvode_error, cvode.result.guard_events, rosenbrock_error,
-              rosenbrock.result.guard_events, reference.result.guard_events);
+              rosenbrock.result.guard_events, rosenbrock_2ms_error,
+              reference.result.guard_events);
   EXPECT_LT(cvode_error, 1e-4);
   EXPECT_LT(rosenbrock_error, 1e-3);
+  EXPECT_LT(rosenbrock_2ms_error, 1e-3);
 }
 
 }  // namespace
