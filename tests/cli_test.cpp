@@ -290,6 +290,17 @@ TEST(Cli, GaitDefaultsWalkTenSteps) {
     EXPECT_TRUE(walk.at("first_step").contains(key)) << key;
   EXPECT_LT(walk.at("first_step").at("hip_l_torque_min_Nm").get<double>(),
             walk.at("first_step").at("hip_l_torque_max_Nm").get<double>());
+  // Logged at 1 kHz, the 5 ms averages stand as they are; on a 3 ms grid the run says they
+  // come from too few samples.
+  const std::string coarse_note = "the log has a sample every";
+  EXPECT_EQ(r.out.find(coarse_note), std::string::npos) << r.out;
+  const Outcome coarse = run("gait_defaults_coarse",
+                             "run '" + (dir / "walk" / "walk.yaml").string() + "' --out '" +
+                                 (dir / "coarse").string() +
+                                 "' --no-report --set 'integrator={type: rosenbrock2, dt_s: 3e-3, "
+                                 "rtol: 0.1, atol: 0.01}'");
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.out << coarse.err;
+  EXPECT_NE(coarse.out.find(coarse_note + " 3 ms"), std::string::npos) << coarse.out;
 }
 
 TEST(Cli, GaitBadParametersExit2) {

@@ -105,6 +105,12 @@ void print_tables(const RunResult& run) {
                w.first_ankle, w.first_ankle_peak_filtered_Nm, w.first_ankle_peak_Nm, w.first_hip,
                w.first_hip_min_filtered_Nm, w.first_hip_max_filtered_Nm, w.first_hip_min_Nm,
                w.first_hip_max_Nm);
+    // A coarser log holds one or two samples a window: the average then reads the spikes.
+    const double sample_interval_s = 1.0 / run.sim.plan.output_rate_hz;
+    if (sample_interval_s > 1.0e-3 * (1.0 + 1e-9))
+      fmt::print("  (the log has a sample every {:.3g} ms, too few for a 5 ms average of a "
+                 "touchdown's spike: dt_s 1e-3 or less for these figures)\n",
+                 sample_interval_s * 1e3);
   }
 }
 
