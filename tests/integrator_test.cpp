@@ -178,6 +178,44 @@ TEST(Rosenbrock2, KeepsOneLinearisationThroughAGridStepsSubsteps) {
               (s.q - exact.q).norm());
 }
 
+/// q'' = -c (q' - 1): a velocity relaxing to 1 with rate c (a servo's damping on a light foot).
+class VelocityRelaxation final : public System {
+ public:
+  explicit VelocityRelaxation(double c) : c_(c) {}
+  int nq() const override { return 1; }
+  void derivatives(double, const SimState& s, VecX& qdd, VecX&) override {
+    qdd[0] = -c_ * (s.qd[0] - 1.0);
+  }
+  bool stiff_jacobian(double, const SimState&, StiffJacobian& j) override {
+    j.mass(0, 0) = 1.0;
+    j.tau_v(0, 0) = -c_;
+    return true;
+  }
+
+ private:
+  double c_;
+};
+
+TEST(Rosenbrock2, ErrorEstimateTracksTheTrueErrorOfAStiffTransient) {
+  // One step from rest, c = 1e6 (a 1 µs transient), h from 1e-3 to 1e-5 (h c = 1000 to 10). The
+  // filtered estimate W⁻¹ h/2 (k1 + k2) is 1.7 times the step's true error in qd at each h
+  // (measured): an estimate, not a bound, and of the right size. The unfiltered h/2 (k1 + k2)
+  // stays near 2.4e-6·1e6 whatever h (the embedded x + h k1 is not L-stable): 500, 51 and 6.6
+  // times the error, which rejected every step after a trajectory knot until h was ~1e-4 s.
+  const double c = 1e6;
+  for (double h : {1e-3, 1e-4, 1e-5}) {
+    VelocityRelaxation system(c);
+    SimState s(1, 0);
+    FixedStepIntegrator integrator(IntegratorKind::rosenbrock2, 1, 0);
+    const ErrorControl control{1e-12, 1e-6};  // the error relative to 1e-6 (rtol: on, negligible)
+    const double estimate = integrator.step_estimated(system, s, h, control);
+    const double qd_exact = -std::expm1(-c * h);
+    const double actual = std::abs(s.qd[0] - qd_exact) / 1e-6;
+    EXPECT_GT(estimate, 1.0 * actual) << "h " << h;
+    EXPECT_LT(estimate, 3.0 * actual) << "h " << h;
+  }
+}
+
 /// q'' = u(t), u a step from 0 to 1 at a scheduled event t = 1 (right-continuous, as a servo's
 /// desired rate at a trajectory knot): q = (t - 1)² / 2 after it.
 class KnotForcing final : public System {
