@@ -68,8 +68,6 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
   if (kind != IntegratorKind::rosenbrock2) return;
   jacobian_ = StiffJacobian(nq, nz);
   reduced_ = stiffness2_ = stiffness3_ = MatX::Zero(nq, nq);
-  rows_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
-  cols_.assign(static_cast<size_t>(std::max(nq, nz)), 0);
   mass_and_load_ = MatX::Zero(nq, 2 * nq);
   integral_forces_.reserve(nq, nz);
   integral_rates_.reserve(nz, 2 * nq);
@@ -210,21 +208,6 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
 // over their nonzeros only (SparseEntries), which are a few percent of their entries.
 namespace {
 
-// out += a bᵀ over the nonzero entries of a and b only (their indices gathered into the scratch
-// lists, sized by the caller): a servo's integral couples one joint to itself, a contact point's
-// a few coordinates, and Eigen's dense outer product spent most of its time on zeros.
-void add_sparse_outer(MatX& out, const auto& a, const auto& b, std::vector<int>& rows,
-                      std::vector<int>& cols) {
-  int nr = 0, nc = 0;
-  for (Eigen::Index i = 0; i < a.size(); ++i)
-    if (a[i] != 0.0) rows[nr++] = static_cast<int>(i);
-  if (nr == 0) return;
-  for (Eigen::Index i = 0; i < b.size(); ++i)
-    if (b[i] != 0.0) cols[nc++] = static_cast<int>(i);
-  for (int c = 0; c < nc; ++c)
-    for (int r = 0; r < nr; ++r) out(rows[r], cols[c]) += a[rows[r]] * b[cols[c]];
-}
-
 // Symmetric to round-off: |m_ij - m_ji| <= 1e-13 max |m|.
 bool symmetric(const MatX& m) {
   const double tolerance = 1e-13 * m.cwiseAbs().maxCoeff();
@@ -238,23 +221,27 @@ bool symmetric(const MatX& m) {
 
 void FixedStepIntegrator::prepare_reduction() {
   const StiffJacobian& j = jacobian_;
-  stiffness2_ = j.tau_q;
-  stiffness3_.setZero();
-  for (Eigen::Index k = 0; k < j.tau_z.cols(); ++k) {
-    add_sparse_outer(stiffness2_, j.tau_z.col(k), j.zdot_v.row(k), rows_, cols_);
-    add_sparse_outer(stiffness3_, j.tau_z.col(k), j.zdot_q.row(k), rows_, cols_);
-  }
-  // Cholesky reads one triangle: only for a matrix symmetric to round-off (the mass matrix plus
-  // the servos' and the ground's gains are), and only where it succeeds (positive definite).
-  symmetric_ = symmetric(j.mass) && symmetric(j.tau_v) && symmetric(stiffness2_) &&
-               symmetric(stiffness3_);
   const Eigen::Index nq = j.mass.rows();
-  mass_and_load_.leftCols(nq) = j.mass;
   integral_forces_.clear();
   integral_forces_.gather(j.tau_z, 0);
   integral_rates_.clear();
   integral_rates_.gather(j.zdot_q, 0);
   integral_rates_.gather(j.zdot_v, static_cast<int>(nq));
+  // Kz Zv and Kz Zq over Kz's nonzeros only: a servo's integral couples one joint, a contact
+  // point's a few coordinates, and a dense product spent most of its time on zeros.
+  stiffness2_ = j.tau_q;
+  stiffness3_.setZero();
+  for (std::size_t e = 0; e < integral_forces_.count; ++e) {
+    const int row = integral_forces_.rows[e], k = integral_forces_.cols[e];
+    const double gain = integral_forces_.values[e];
+    stiffness2_.row(row) += gain * j.zdot_v.row(k);
+    stiffness3_.row(row) += gain * j.zdot_q.row(k);
+  }
+  // Cholesky reads one triangle: only for a matrix symmetric to round-off (the mass matrix plus
+  // the servos' and the ground's gains are), and only where it succeeds (positive definite).
+  symmetric_ = symmetric(j.mass) && symmetric(j.tau_v) && symmetric(stiffness2_) &&
+               symmetric(stiffness3_);
+  mass_and_load_.leftCols(nq) = j.mass;
 }
 
 void FixedStepIntegrator::factorise(double g) {
@@ -321,7 +308,7 @@ double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, dou
     // one more solve with the factorisation made, no evaluation of the system (measured on the
     // paper's walk: 15 % fewer evaluations). Max norm over q and qd of that / (atol + rtol |x|).
     const double half = 0.5 * dt;
-    v2_ = half * (k1q_ + k2q_);
+    v2_ = half * (k1q_ + k2q_);  // the second stage's scratch, free again
     a2_ = half * (k1v_ + k2v_);
     zd2_ = half * (k1z_ + k2z_);
     solve_stage(g, v2_, a2_, zd2_, error_q_, error_v_, error_z_);

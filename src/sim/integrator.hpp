@@ -113,7 +113,6 @@ class FixedStepIntegrator {
   SparseEntries integral_forces_;  // Kz's nonzeros
   SparseEntries integral_rates_;   // [Zq | Zv]'s nonzeros: kz = rz + g [Zq | Zv] (kq, kv)
   bool symmetric_ = false;  // M, Kv and both of these are symmetric: Cholesky may apply
-  std::vector<int> rows_, cols_;  // scratch of prepare_reduction's sparse products
   Eigen::LLT<MatX> cholesky_;
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_ (else lu_)
