@@ -397,6 +397,14 @@ TEST(UrdfImport, OutOfPlaneAndBrokenFilesNameTheJointLinkFileAndLine) {
               HasSubstr("<bipedsim>: unknown attribute 'g' (expected gravity_mps2)"));
 }
 
+TEST(UrdfImport, TextThatIsNotUtf8IsAnErrorAtItsByte) {
+  // tinyxml read past the end of a text whose last multi-byte sequence was cut short (fuzz_urdf's
+  // find, kept in tests/fuzz/regressions/urdf/): the import refuses such text before tinyxml.
+  EXPECT_THAT(import_error("<robot name=\"r\">\n<link name=\"a\xEF\"/>\n</robot>"),
+              HasSubstr("inline.urdf:2:14: the text is not UTF-8"));
+  EXPECT_THAT(import_error("<robot name=\"r\">\xEF"), HasSubstr("inline.urdf:1:17: the text is not UTF-8"));
+}
+
 TEST(UrdfImport, LoopsOfJointsAreErrorsNamingTheJoint) {
   // urdfdom leaked every link of such a loop before refusing it (fuzz_urdf's find, kept in
   // tests/fuzz/regressions/urdf/); the import refuses it first, at the joint.

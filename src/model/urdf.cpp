@@ -43,6 +43,22 @@ constexpr int kMaxXmlDepth = 100;
 constexpr std::string_view kWorldLink = "world";
 
 // Depth of <element> nesting, scanning the text (comments, CDATA, declarations skipped).
+// The offset of the first byte that does not begin or continue a well-formed UTF-8 sequence,
+// npos when there is none. tinyxml steps over a multi-byte sequence by its lead byte alone: a
+// sequence cut short by the end of the text made it read past the terminating NUL (fuzz_urdf).
+std::size_t first_invalid_utf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3
+                             : (lead >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return i;
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
 int xml_nesting_depth(std::string_view text) {
   int depth = 0, deepest = 0;
   for (std::size_t at = text.find('<'); at != std::string_view::npos; at = text.find('<', at + 1)) {
@@ -175,6 +191,12 @@ class Importer {
     if (xml_nesting_depth(xml_) > kMaxXmlDepth) {
       fail({file_, 0, 0}, fmt::format("XML elements nested more than {} deep (a URDF needs 5; expected a URDF "
                                       "robot description)", kMaxXmlDepth));
+    }
+    if (const std::size_t bad = first_invalid_utf8(xml_); bad != std::string_view::npos) {
+      const std::string_view before = std::string_view(xml_).substr(0, bad);
+      const auto line = static_cast<int>(std::count(before.begin(), before.end(), '\n')) + 1;
+      const auto column = static_cast<int>(bad - (before.rfind('\n') + 1)) + 1;
+      fail({file_, line, column}, "the text is not UTF-8 (expected a URDF robot description)");
     }
     document_.Parse(xml_.c_str(), nullptr, TIXML_ENCODING_UTF8);
     if (document_.Error()) {
