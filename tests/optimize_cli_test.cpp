@@ -21,9 +21,11 @@ Outcome run(const std::string& name, const std::string& args) {
   return bipedsim::cli_test::run(kProgram, name, args);
 }
 
-// A one-step walk with a short stand: a second or two a run.
-fs::path short_walk() {
-  const fs::path dir = temp_dir(kProgram, "walk");
+// A one-step walk with a short stand: a second or two a run. In a folder of the caller's: ctest
+// runs the tests of this file side by side, and one regenerating a shared folder pulled the
+// files from under the other.
+fs::path short_walk(const std::string& folder) {
+  const fs::path dir = temp_dir(kProgram, folder);
   const Outcome o = run("gait", "gait --steps 1 --stand-time 0.4 --drop 0.01 --name short -o '" +
                                     dir.string() + "'");
   EXPECT_EQ(o.exit_code, 0) << o.err;
@@ -32,7 +34,7 @@ fs::path short_walk() {
 
 TEST(OptimizeCli, BadInputExitsTwoAndSaysWhatWasExpected) {
   // (appended, not "'" + ...: GCC 12 warns -Wrestrict on that)
-  const std::string walk = std::string("'").append(short_walk().string()).append("' ");
+  const std::string walk = std::string("'").append(short_walk("walk_bad").string()).append("' ");
   const std::string out = std::string(" -o '").append(temp_dir(kProgram, "bad").string()).append("'");
   struct Case {
     const char* name;
@@ -65,7 +67,7 @@ TEST(OptimizeCli, BadInputExitsTwoAndSaysWhatWasExpected) {
 }
 
 TEST(OptimizeCli, WritesTheRunsTheReductionAndTheBestScenario) {
-  const fs::path walk = short_walk();
+  const fs::path walk = short_walk("walk_tiny");
   const fs::path out = temp_dir(kProgram, "out");
   const Outcome o = run("tiny", "optimize '" + walk.string() +
                                     "' --minimize walk_ankle_peak_torque_Nm --require "
