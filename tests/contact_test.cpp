@@ -89,6 +89,30 @@ TEST(GroundDrop, FixedStepLocatesTouchdownWithinTheStep) {
   }
 }
 
+TEST(GroundDrop, TheWorkCountsSayWhatTheStepsWereFor) {
+  // RK4 at 1 ms: four right-hand sides a step, no Jacobian, every grid step taken once and the
+  // touchdown located by re-integrations on top. CVODE: its own counters, a restart at the
+  // touchdown, more right-hand sides than steps.
+  const DropRun rk4 = drop(IntegratorKind::rk4, 1e-3);
+  ASSERT_TRUE(rk4.result.completed) << rk4.result.message;
+  const IntegratorWork& w = rk4.result.work;
+  EXPECT_EQ(w.rate_evaluations, 4 * w.steps);
+  EXPECT_EQ(w.linearisations, 0);
+  EXPECT_EQ(w.rejected_steps, 0);
+  EXPECT_EQ(w.scheduled_stops, 0);
+  EXPECT_GT(w.locate_steps, 0);
+  EXPECT_GE(w.steps, rk4.result.plan.steps + w.locate_steps);
+
+  const DropRun cvode = drop(IntegratorKind::cvode, 1e-3);
+  ASSERT_TRUE(cvode.result.completed) << cvode.result.message;
+  const IntegratorWork& c = cvode.result.work;
+  EXPECT_EQ(c.steps, cvode.result.steps);
+  EXPECT_GE(c.scheduled_stops, static_cast<long long>(cvode.events.size()));
+  EXPECT_GT(c.rate_evaluations, c.steps);
+  EXPECT_GT(c.linearisations, 0);
+  EXPECT_GE(c.factorisations, c.linearisations);
+}
+
 TEST(GroundContact, LiftoffWaitsForTheHysteresisBand) {
   // A point touches down when its height crosses 0 downward but lifts off only once it is
   // kLiftoffHeight_m (0.1 µm) above the ground: a toe resting within round-off of the ground
@@ -201,6 +225,35 @@ TEST(Friction, OneFrictionForceForTheForcesTheJacobianAndTheRelatching) {
   const FootFriction relatched = contact.friction_force(data, state, 0);
   EXPECT_NEAR(relatched.pid_N, friction.limit_N, 1e-9 * friction.limit_N);
   EXPECT_LT(std::abs(state.z[cs.anchor(0)]), 0.05);
+}
+
+TEST(GroundContact, TheSmoothBranchMarksHeldPointsAndSlippingFeet) {
+  // A block sunk 1 mm (in contact) on the no_pull ground: pushing, its point is on the smooth
+  // branch (bit 0 clear, and bit 1 clear while its friction holds); rising at 1 m/s the PID pulls
+  // (-Kd · 1 m/s + Kp · 1 mm < 0), the force is held at zero: bit 0. Far from its anchor with
+  // mu = 0.2 the foot slips: bit 1. The bits start at the offset asked for.
+  auto model = block_model();
+  ContactSettings settings;
+  settings.mode = GroundMode::no_pull;
+  settings.coulomb_mu = 0.2;
+  GroundContact contact(make_contact_layout(*model), settings, 0, 0);
+  const ContactStateLayout& cs = contact.state_layout();
+  SimState state(3, cs.z_size(), cs.mode_size());
+  contact.init_state(state);
+  state.q[1] = -1e-3;
+  DynamicsData data(*model);
+  forward_kinematics(*model, state.q, state.qd, data);
+  contact.settle_initial_contacts(data, state);
+  ASSERT_TRUE(contact.foot_in_contact(state, 0));
+  EXPECT_EQ(contact.smooth_branch(data, state, 0), 0u);
+  state.qd[1] = 1.0;
+  forward_kinematics(*model, state.q, state.qd, data);
+  EXPECT_EQ(contact.smooth_branch(data, state, 0), 1u);
+  EXPECT_EQ(contact.smooth_branch(data, state, 5), 1u << 5);
+  state.qd[1] = 0.0;
+  state.z[cs.anchor(0)] = 0.05;
+  forward_kinematics(*model, state.q, state.qd, data);
+  EXPECT_EQ(contact.smooth_branch(data, state, 0), 2u);
 }
 
 TEST(ContactSignal, ForcedOffTheFootFallsThroughAndOnItTouchesDownAtOnce) {

@@ -227,6 +227,20 @@ void GroundContact::add_jacobian(const Model& model, const DynamicsData& data,
   }
 }
 
+std::uint64_t GroundContact::smooth_branch(const DynamicsData& data, const SimState& state,
+                                          int first_bit) const {
+  std::uint64_t bits = 0;
+  int bit = first_bit;
+  auto mark = [&](bool on) {
+    if (on && bit < 64) bits |= std::uint64_t{1} << bit;
+    ++bit;
+  };
+  for (int p = 0; p < state_.points; ++p)
+    mark(state.mode[state_.in_contact(p)] && point_ground_force(data, state, p).held);
+  for (int f = 0; f < state_.feet; ++f) mark(friction_force(data, state, f).slipping);
+  return bits;
+}
+
 double GroundContact::guard_m(const DynamicsData& data, const SimState& state,
                               int contact_point) const {
   const double height = point_height_m(data, contact_point);

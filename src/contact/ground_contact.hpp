@@ -203,6 +203,11 @@ class GroundContact {
   /// Coulomb option: re-latches the anchor of every foot whose friction slips, so that the PID
   /// asks for exactly the limit (the foot has slipped). No-op without the option. Returns true if
   /// an anchor moved.
+  /// The contact's smooth branch (System::smooth_branch): one bit per point in contact whose
+  /// force is held at zero, then one per slipping foot, from bit `first_bit` on (bits past 63
+  /// are dropped).
+  std::uint64_t smooth_branch(const DynamicsData& data, const SimState& state,
+                              int first_bit) const;
   bool relatch_slipping_anchors(const DynamicsData& data, SimState& state) const;
   /// Puts every point at or below the ground (signal on) into contact: the start of a run.
   void settle_initial_contacts(const DynamicsData& data, SimState& state) const;

@@ -125,6 +125,18 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
   return true;
 }
 
+// Bits: each servo at its torque limit, then the contact's (GroundContact::smooth_branch).
+std::uint64_t RobotSystem::smooth_branch(double t, const SimState& state) {
+  kinematics_at(state);
+  if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
+  std::uint64_t bits = 0;
+  const int servos = static_cast<int>(setup_.servos.size());
+  for (int s = 0; s < servos && s < 64; ++s)
+    if (servo_command(static_cast<size_t>(s), state).pid.saturated) bits |= std::uint64_t{1} << s;
+  if (setup_.ground) bits |= contact_.smooth_branch(data_, state, servos);
+  return bits;
+}
+
 void RobotSystem::guards(const SimState& state, std::span<double> g) {
   kinematics_at(state);
   for (int p = 0; p < contact_.state_layout().points; ++p) g[p] = contact_.guard_m(data_, state, p);

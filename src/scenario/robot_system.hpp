@@ -73,6 +73,7 @@ class RobotSystem final : public System {
   /// The servo and contact forces' derivatives, analytic (see StiffJacobian): the servos give
   /// ∂τ/∂θ = -Kp, ∂τ/∂θ̇ = -Kd, ∂τ/∂∫ = Ki on their joint, the contacts GroundContact::add_jacobian.
   bool stiff_jacobian(double t, const SimState& state, StiffJacobian& jacobian) override;
+  std::uint64_t smooth_branch(double t, const SimState& state) override;
   std::string coordinate_name(int i) const override;
   std::string extra_state_name(int i) const override;
 

@@ -114,6 +114,15 @@ void add_outcome(Json& summary, const Scenario& scenario, const RunResult& run) 
   summary["steps_planned"] = sim.plan.steps;
   summary["events"] = sim.guard_events;
   summary["scheduled_events"] = sim.scheduled_events;
+  const IntegratorWork& w = sim.work;
+  summary["integrator_work"] = Json{{"steps", w.steps},
+                                    {"rejected_steps", w.rejected_steps},
+                                    {"locate_steps", w.locate_steps},
+                                    {"sample_steps", w.sample_steps},
+                                    {"scheduled_stops", w.scheduled_stops},
+                                    {"rate_evaluations", w.rate_evaluations},
+                                    {"linearisations", w.linearisations},
+                                    {"factorisations", w.factorisations}};
   summary["output_rate_hz"] = sim.plan.output_rate_hz;
   summary["rows"] = run.rows;
   summary["wall_time_s"] = sim.wall_time_s;

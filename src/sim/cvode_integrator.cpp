@@ -151,14 +151,37 @@ CvodeIntegrator::CvodeIntegrator(System& system, const SimState& initial,
 
 CvodeIntegrator::~CvodeIntegrator() = default;
 
-long CvodeIntegrator::current_steps() const {
-  long n = 0;
-  CVodeGetNumSteps(impl_->mem, &n);
-  return n;
+IntegratorWork CvodeIntegrator::since_reset() const {
+  long steps = 0, fails = 0, rates = 0, rates_ls = 0, jacobians = 0, setups = 0;
+  CVodeGetNumSteps(impl_->mem, &steps);
+  CVodeGetNumErrTestFails(impl_->mem, &fails);
+  CVodeGetNumRhsEvals(impl_->mem, &rates);
+  CVodeGetNumLinRhsEvals(impl_->mem, &rates_ls);
+  CVodeGetNumJacEvals(impl_->mem, &jacobians);
+  CVodeGetNumLinSolvSetups(impl_->mem, &setups);
+  IntegratorWork w;
+  w.steps = steps;
+  w.rejected_steps = fails;
+  w.rate_evaluations = rates + rates_ls;
+  w.linearisations = jacobians;
+  w.factorisations = setups;
+  return w;
+}
+
+IntegratorWork CvodeIntegrator::work() const {
+  const IntegratorWork now = since_reset();
+  IntegratorWork w = before_reset_;
+  w.steps += now.steps;
+  w.rejected_steps += now.rejected_steps;
+  w.rate_evaluations += now.rate_evaluations;
+  w.linearisations += now.linearisations;
+  w.factorisations += now.factorisations;
+  return w;
 }
 
 void CvodeIntegrator::reset(const SimState& state) {
-  steps_before_reset_ += current_steps();
+  before_reset_ = work();
+  ++before_reset_.scheduled_stops;
   impl_->work.mode = state.mode;
   impl_->pack(state);
   impl_->check(CVodeReInit(impl_->mem, state.time_s, impl_->y), "reinit");

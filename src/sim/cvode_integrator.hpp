@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/system.hpp"
+#include "sim/work.hpp"
 
 namespace bipedsim {
 
@@ -46,14 +47,18 @@ class CvodeIntegrator {
   /// Restarts from `state` after a discrete change (its mode and z may differ).
   void reset(const SimState& state);
   /// CVODE's internal steps so far (all restarts included).
-  long steps() const { return steps_before_reset_ + current_steps(); }
+  long long steps() const { return work().steps; }
+  /// CVODE's counters so far, all restarts included: steps, error-test failures (rejected),
+  /// right-hand sides, Jacobians, Newton matrix set-ups (factorisations), restarts at
+  /// discrete changes (scheduled_stops: contact events and scheduled times alike).
+  IntegratorWork work() const;
 
  private:
   struct Impl;
-  long current_steps() const;
+  IntegratorWork since_reset() const;
   std::unique_ptr<Impl> impl_;
   std::vector<int> crossed_;
-  long steps_before_reset_ = 0;
+  IntegratorWork before_reset_;
 };
 
 }  // namespace bipedsim

@@ -77,6 +77,7 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
 }
 
 void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
+  ++work_.steps;
   switch (kind_) {
     case IntegratorKind::semi_implicit_euler:
       step_euler(system, state, dt);
@@ -93,6 +94,7 @@ void FixedStepIntegrator::step(System& system, SimState& state, double dt) {
 }
 
 void FixedStepIntegrator::step_euler(System& system, SimState& state, double dt) {
+  ++work_.rate_evaluations;
   system.derivatives(state.time_s, state, a1_, zd1_);
   state.qd += dt * a1_;
   state.q += dt * state.qd;  // the new velocity: this is what makes it symplectic
@@ -104,6 +106,7 @@ void FixedStepIntegrator::step_euler(System& system, SimState& state, double dt)
 void FixedStepIntegrator::step_rk4(System& system, SimState& state, double dt) {
   const double t = state.time_s;
   const double h2 = 0.5 * dt;
+  work_.rate_evaluations += 4;
 
   // Stage 1 at x.
   system.derivatives(t, state, a1_, zd1_);
@@ -145,6 +148,7 @@ double FixedStepIntegrator::step_estimated(System& system, SimState& state, doub
     step(system, state, dt);
     return 0.0;
   }
+  ++work_.steps;
   return step_rosenbrock(system, state, dt, &control);
 }
 
@@ -157,13 +161,18 @@ void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   // Locating an event and retrying a rejected substep step again from the same state: its
   // linearisation is the one already made. A later substep of the same grid step keeps it too
   // (a W-method's order holds for any matrix), unless an event changed the contact set, whose
-  // forces are the stiff ones.
+  // forces are the stiff ones, or a force law switched branch (System::smooth_branch): a ground
+  // point held at zero has no stiffness, and a matrix that keeps its 1.8e6 N/m, or misses it,
+  // is no longer L-stable for that mode: the step then rings (a period-two oscillation).
   if (same_state(state, linearised_at_)) return;
+  const std::uint64_t branch = system.smooth_branch(state.time_s, state);
   if (linearisation_current_ && state.mode == linearised_at_.mode &&
-      state.time_s >= linearised_at_.time_s)
+      state.time_s >= linearised_at_.time_s && branch == linearised_branch_)
     return;
   copy_state(state, linearised_at_);
+  linearised_branch_ = branch;
   linearisation_current_ = true;
+  ++work_.linearisations;
   if (system.stiff_jacobian(state.time_s, state, jacobian_)) {
     prepare_reduction();
     return;
@@ -172,6 +181,7 @@ void FixedStepIntegrator::linearise(System& system, const SimState& state) {
   // The ż columns of z are left out as the contract of StiffJacobian says.
   const int nq = static_cast<int>(state.q.size()), nz = static_cast<int>(state.z.size());
   jacobian_.mass.setIdentity();
+  work_.rate_evaluations += 1 + 2 * nq + nz;
   system.derivatives(state.time_s, state, a1_, zd1_);
   copy_state(state, stage_);
   auto column = [&](double& x, MatX& dtau, MatX* dzdot, int col) {
@@ -194,6 +204,7 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
   // Event location re-integrates from one state several times, a rejected substep retries from
   // it: the rates there are the ones already computed.
   if (same_state(state, rates_at_)) return;
+  ++work_.rate_evaluations;
   system.derivatives(state.time_s, state, a1_, zd1_);
   copy_state(state, rates_at_);
 }
@@ -247,6 +258,7 @@ void FixedStepIntegrator::prepare_reduction() {
 void FixedStepIntegrator::factorise(double g) {
   const StiffJacobian& j = jacobian_;
   const Eigen::Index nq = j.mass.rows();
+  ++work_.factorisations;
   mass_and_load_.rightCols(nq) = j.tau_q + g * stiffness3_;
   reduced_ = j.mass - g * j.tau_v - (g * g) * (stiffness2_ + g * stiffness3_);
   use_cholesky_ = false;
@@ -292,6 +304,7 @@ double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, dou
   stage_.q = state.q + dt * k1q_;
   stage_.qd = state.qd + dt * k1v_;
   stage_.z = state.z + dt * k1z_;
+  ++work_.rate_evaluations;
   system.derivatives(stage_.time_s, stage_, a2_, zd2_);
   v2_ = stage_.qd - 2.0 * k1q_;
   a2_ -= 2.0 * k1v_;

@@ -11,9 +11,9 @@
 // forces); the step's linear system is reduced to the nq velocity increments, so it costs one
 // nq x nq factorisation (9 x 9 for the paper's biped: Cholesky, the reduced matrix being
 // symmetric positive definite for a mass matrix plus stabilising gains; LU otherwise).
-// Being a W-method, it may keep a linearisation while the contact mode holds: the substeps,
-// event re-integrations and retries of one grid step share the one made at the step's start
-// (see renew_linearisation).
+// Being a W-method, it may keep a linearisation while the contact mode and the force laws'
+// smooth branch (System::smooth_branch) hold: the substeps, event re-integrations and retries
+// of one grid step share the one made at the step's start (see renew_linearisation).
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,6 +23,7 @@
 
 #include "sim/dense_output.hpp"
 #include "sim/system.hpp"
+#include "sim/work.hpp"
 
 namespace bipedsim {
 
@@ -99,6 +100,9 @@ class FixedStepIntegrator {
   /// stiff component it stays bounded (|R(θ)| <= 1, R(1) = 0) where a Hermite curve through
   /// f(x) does not. `out` takes start's mode and the time t.
   void dense_state(const SimState& start, double t, SimState& out) const;
+  /// The steps, right-hand sides, linearisations and factorisations of this integrator so far
+  /// (the run loop adds what its steps were for).
+  const IntegratorWork& work() const { return work_; }
 
  private:
   void step_euler(System& system, SimState& state, double dt);
@@ -126,6 +130,7 @@ class FixedStepIntegrator {
   StiffJacobian jacobian_;
   SimState linearised_at_;  // the state jacobian_ belongs to (empty: none yet)
   bool linearisation_current_ = false;  // jacobian_ may serve steps after linearised_at_
+  std::uint64_t linearised_branch_ = 0;  // System::smooth_branch at linearised_at_
   SimState rates_at_;  // the state a1_, zd1_ hold the rates of (empty: none yet)
   MatX reduced_;  // M - g Kv - g² (Kq + Kz Zv) - g³ Kz Zq
   MatX stiffness2_, stiffness3_;  // Kq + Kz Zv and Kz Zq: reduced_ = M - g Kv - g² (these, g³)
@@ -140,6 +145,7 @@ class FixedStepIntegrator {
   VecX stacked_;  // (rv, g rq), then (kq, kv): the stacked operands of solve_stage
   VecX error_q_, error_v_, error_z_;  // the filtered error estimate W⁻¹ h/2 (k1 + k2)
   double last_start_s_ = 0.0, last_length_s_ = -1.0;  // the last rosenbrock2 step's t0 and h
+  IntegratorWork work_;
 };
 
 }  // namespace bipedsim

@@ -201,6 +201,8 @@ class Sampler {
   /// The next sample has been handed over.
   void taken() { ++next_; }
   long long taken_count() const { return next_; }
+  /// The steps taken again to read samples (the step was not the integrator's last).
+  long long steps_again() const { return steps_again_; }
 
   /// A piece of integration from a to b, one step of length h, with b before the events at its
   /// time are applied: hands over the samples in [a, b) (one at b is the next piece's start, or
@@ -216,6 +218,7 @@ class Sampler {
     if (own_extension && !integrator.last_step_was(a.time_s, h)) {
       copy_state(a, at_);
       integrator.step(system, at_, h);
+      ++steps_again_;
     } else if (!own_extension) {
       integrator.last_start_rates(start_rates_);
       system.derivatives(ends_at_schedule ? std::nextafter(b.time_s, a.time_s) : b.time_s, b,
@@ -238,6 +241,7 @@ class Sampler {
  private:
   double t0_s_, interval_s_, tolerance_s_;
   long long next_ = 1;  // the start's sample is handed over before the run
+  long long steps_again_ = 0;
   Emit emit_;
   SimState at_;  // an interpolated sample
   StateRates start_rates_, end_rates_;  // the Hermite curves' rates at a and b
@@ -252,6 +256,16 @@ class FixedStepper {
         integrator_(options.integrator, system.nq(), system.nz()),
         start_(like), trial_(like), curve_(like), g0_(keeper.guards()),
         located_(keeper.guards(), 0) {}
+
+  /// The integrator's counts with what the steps were for (rejected, locating, stopped at a
+  /// scheduled time; the sampler's re-steps are the caller's to add).
+  IntegratorWork work() const {
+    IntegratorWork w = integrator_.work();
+    w.rejected_steps = rejected_;
+    w.locate_steps = locate_steps_;
+    w.scheduled_stops = scheduled_stops_;
+    return w;
+  }
 
   /// Advances `state` to exactly t_target, stopping at scheduled events and guard crossings on
   /// the way. Returns "" or what went wrong.
@@ -291,6 +305,7 @@ class FixedStepper {
       }
       if (t_stop == t_event) {
         keeper_.scheduled(t_event, state);
+        ++scheduled_stops_;
         continue;
       }
       system_.after_step(state);
@@ -325,6 +340,7 @@ class FixedStepper {
         state.time_s = start_.time_s + trial;
         return trial;
       }
+      ++rejected_;
       trial = std::max(trial * factor, kMinSubstep_s);
       if (trial > h) trial = h;
       copy_state(start_, state);
@@ -383,6 +399,7 @@ class FixedStepper {
     // a trial landing near the root from either side can end it.
     constexpr double kAim = 0.5 * kLocateResidual;
     auto excess_at = [&](double t, SimState& s) {
+      ++locate_steps_;
       copy_state(start_, s);
       integrator_.step(system_, s, t);
       s.time_s = start_.time_s + t;
@@ -446,6 +463,7 @@ class FixedStepper {
   // starts the controller afresh, so with error control it agrees with the uninterrupted run to
   // the tolerance, not to the bit (without error control it is bit for bit).
   double proposal_ = 0.0;
+  long long rejected_ = 0, locate_steps_ = 0, scheduled_stops_ = 0;
 };
 
 // Sizes and finiteness of a run's initial state against its system; InputError else.
@@ -576,6 +594,7 @@ bool Run::run_cvode() {
     copy_state(state_, last_good_);
     std::string what = cvode_interval(cvode, t_sample, events_done_s);
     result_.steps = cvode.steps();
+    result_.work = cvode.work();
     if (what.empty()) what = system_.check_state(state_);
     if (!what.empty()) {
       stop_diverged(what, state_.time_s);
@@ -595,6 +614,16 @@ bool Run::run_cvode() {
 bool Run::run_fixed_step() {
   Sampler sampler(t0_, 1.0 / plan_.output_rate_hz, [this](const SimState& s) { emit(s); }, state_);
   FixedStepper stepper(system_, options_, keeper_, state_, sampler);
+  // Counted however the loop ends.
+  struct CountWork {
+    const FixedStepper& stepper;
+    const Sampler& sampler;
+    IntegratorWork& out;
+    ~CountWork() {
+      out = stepper.work();
+      out.sample_steps = sampler.steps_again();
+    }
+  } count_work{stepper, sampler, result_.work};
   keeper_.apply_violated(state_);
   for (long long i = 1; i <= plan_.steps; ++i) {
     copy_state(state_, last_good_);

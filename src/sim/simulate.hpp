@@ -87,6 +87,7 @@ struct SimResult {
   double end_time_s = 0.0; ///< time of the last finite state
   double wall_time_s = 0.0;
   StepPlan plan;
+  IntegratorWork work;     ///< where the integration's work went
   std::string message;     ///< one line for a person: what happened
 };
 

@@ -6,6 +6,7 @@
 // derivatives() may use scratch the system owns (it is not const), but must not keep any state
 // between calls that changes its result: the whole state is the SimState.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>
@@ -69,6 +70,11 @@ class System {
                               StiffJacobian& /*jacobian*/) {
     return false;
   }
+  /// Which smooth branch of the right-hand side `state` lies on, beyond its mode: a bit for each
+  /// switch of the force laws that changes their derivatives (a ground point whose force is held
+  /// at zero, a slipping foot, a servo at its torque limit). A linearisation made on one branch
+  /// is not kept on another. The default: one branch.
+  virtual std::uint64_t smooth_branch(double /*t*/, const SimState& /*state*/) { return 0; }
   /// Name of coordinate i, for messages (e.g. "hip_l").
   virtual std::string coordinate_name(int i) const { return "q[" + std::to_string(i) + "]"; }
   /// Name of extra state i, for messages.
