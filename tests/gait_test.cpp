@@ -196,6 +196,7 @@ TEST(Gait, ParameterBlockReadsBack) {
   p.step_length_m = 0.1875;
   p.steps = 3;
   p.signal_lead_s = 0.0125;
+  p.toe_roll_rad = 0.05;  // optional: written because it is not 0
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "bipedsim_gait_params";
   std::filesystem::create_directories(dir);
   const std::filesystem::path path = dir / "walk.csv";
@@ -204,7 +205,7 @@ TEST(Gait, ParameterBlockReadsBack) {
   ASSERT_TRUE(back.has_value());
   for (const GaitParameterField& field : gait_parameter_fields())
     EXPECT_EQ(gait_parameter(*back, field), gait_parameter(p, field)) << field.name;
-  EXPECT_EQ(gait_parameter_fields().size(), 22u);  // every field of GaitParameters but the foot
+  EXPECT_EQ(gait_parameter_fields().size(), 23u);  // every field of GaitParameters but the foot
 
   std::ofstream(dir / "plain.csv") << "time,hip_l\n0,0\n1,0.1\n";
   EXPECT_FALSE(read_gait_parameters(dir / "plain.csv").has_value());
@@ -238,6 +239,8 @@ TEST(Gait, BadParametersAreInputErrors) {
   bad([](GaitParameters& p) { p.keyframe_interval_s = 0.0; }, "zero keyframe interval");
   bad([](GaitParameters& p) { p.hip_speed_ratio = 0.0; }, "zero hip speed");
   bad([](GaitParameters& p) { p.first_swing_foot = 2; }, "a third foot");
+  bad([](GaitParameters& p) { p.toe_roll_rad = -0.1; }, "a negative toe roll");
+  bad([](GaitParameters& p) { p.toe_roll_rad = 1.0; }, "a toe roll past the toe");
   bad([](GaitParameters& p) { p.torso_lean_rad = 2.0; }, "lying down");
   // A model that is not a biped.
   const Model pendulum =

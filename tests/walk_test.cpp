@@ -304,5 +304,73 @@ TEST(PaperWalk, TheDefaultHoldsOnOtherGaitsAndGrounds) {
   }
 }
 
+
+// The ankle push-off (toe_roll_rad) on the slow gait: in a simulated walk the trailing foot rolls
+// onto its toe before each liftoff - its heel point rises while its toe point stays down, more than
+// the heel of the same gait without the roll does (a landing's rebound lifts it a few mm) - and it
+// still walks every planned step without falling. (0.05 rad: larger rolls tip this gait back over
+// the front foot's heel, docs/walking.md.)
+TEST(PaperWalk, TheToeRollLiftsTheTrailingHeel) {
+  const fs::path model_file = kRoot / "examples" / "models" / "paper_biped.yaml";
+  const Model model = load_model(model_file);
+  const ContactLayout layout = make_contact_layout(model);
+  // Per foot, its heel and toe points: the rearmost and the foremost in the foot's frame.
+  std::vector<std::pair<int, int>> heel_toe;
+  for (const auto& foot : layout.feet) {
+    std::pair<int, int> ht{foot.points.front(), foot.points.front()};
+    for (int point : foot.points) {
+      const double x = layout.points[point].at.position_m.x();
+      if (x < layout.points[ht.first].at.position_m.x()) ht.first = point;
+      if (x > layout.points[ht.second].at.position_m.x()) ht.second = point;
+    }
+    heel_toe.push_back(ht);
+  }
+  GaitParameters p;
+  p.step_time_s = 1.6;
+  p.double_support_s = 1.1;
+  p.keyframe_interval_s = 0.01;
+  const double single_s = p.step_time_s - p.double_support_s;
+  std::vector<double> mean_heel_m;
+  for (const double roll_rad : {0.0, 0.05}) {
+    SCOPED_TRACE(roll_rad);
+    p.toe_roll_rad = roll_rad;
+    const Gait gait = make_gait(model, p);
+    const Scenario s =
+        load_scenario(write_gait_files(model, gait, model_file, fresh_dir("toe_roll"), "walk")
+                          .scenario);
+    const RunResult r = run_scenario(s, {}, {}, RunFiles{false, false});
+    ASSERT_TRUE(r.sim.completed) << r.sim.message;
+    ASSERT_TRUE(r.walk.has_value());
+    EXPECT_FALSE(r.fell);
+    EXPECT_EQ(r.walk->steps, p.steps);
+    // Over each roll (every liftoff but the first, which has no double support before it): the
+    // trailing heel's highest point while its toe is down (below 1 mm), averaged over the steps.
+    RobotSystem system(s.setup);
+    SimState state = system.initial_state(s.initial.time_s, s.initial.q, s.initial.qd);
+    DynamicsData data(model);
+    std::vector<double> highest(gait.steps.size(), 0.0);
+    auto height = [&](int point) {
+      const auto& at = layout.points[point].at;
+      return point_position(data, at.link, at.position_m).y();
+    };
+    simulate(system, state, s.options, [&](const SimState& x) {
+      for (std::size_t i = 1; i < gait.steps.size(); ++i) {
+        const double liftoff = gait.steps[i].liftoff_s;
+        if (x.time_s < liftoff - p.double_support_s - 0.25 * single_s || x.time_s > liftoff) continue;
+        forward_kinematics(model, x.q, VecX(), data);
+        const auto [heel, toe] = heel_toe[static_cast<std::size_t>(gait.steps[i].swing_foot)];
+        if (height(toe) < 1e-3) highest[i] = std::max(highest[i], height(heel));
+      }
+    });
+    double sum = 0.0;
+    for (std::size_t i = 1; i < highest.size(); ++i) sum += highest[i];
+    mean_heel_m.push_back(sum / static_cast<double>(highest.size() - 1));
+    std::printf("toe roll %.2f rad: %d steps, %.3f m; the trailing heel, toe down, up to %.1f mm "
+                "(mean over the steps)\n",
+                roll_rad, r.walk->steps, r.walk->distance_m, mean_heel_m.back() * 1e3);
+  }
+  EXPECT_LT(mean_heel_m[0], 5e-3);
+  EXPECT_GT(mean_heel_m[1], 6e-3);
+}
 }  // namespace
 }  // namespace bipedsim

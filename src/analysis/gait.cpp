@@ -29,6 +29,8 @@ struct LegKinematics {
   double foot_angle_rad = 0.0;      // world angle of the foot link standing flat
   double reach_m = 0.0;             // hip joint to ankle with the knee at min_knee_rad
   double ankle0_x_m = 0.0;          // ankle x at the zero pose, base at the origin
+  Vec2 toe_offset = Vec2::Zero();   // the foremost contact point from the ankle, foot flat: the
+                                    // point a toe roll pivots about
 };
 
 // The legs as the gait needs them: the topology (scenario/walk.hpp find_biped), then what the
@@ -72,6 +74,7 @@ class LegSolver {
         const Vec2 offset = point_position(data_, at.link, at.position_m) - ankle;
         leg.sole_offsets.push_back(offset);
         lowest = std::min(lowest, offset.y());
+        if (leg.sole_offsets.size() == 1 || offset.x() > leg.toe_offset.x()) leg.toe_offset = offset;
       }
       leg.sole_depth_m = -lowest;
       standing_height_m_ = std::max(standing_height_m_, -(ankle.y() + lowest));
@@ -98,11 +101,11 @@ class LegSolver {
     return Vec2(x, z) + rotation_y(pitch) * leg.hip_offset;
   }
 
-  /// Solves the leg's three angles so its ankle is at `ankle` and its foot at the flat angle,
-  /// for the base at (x, z, pitch). `angles` holds the guess and receives the solution. A target
+  /// Solves the leg's three angles so its ankle is at `ankle` and its foot `roll_rad` from the
+  /// flat angle (heel up), for the base at (x, z, pitch). `angles` holds the guess and receives the solution. A target
   /// farther than max_reach_m is pulled toward the hip to it. Throws InputError if it fails.
   void solve(const LegKinematics& leg, double x, double z, double pitch, Vec2 ankle,
-             double max_reach_m, Eigen::Vector3d& angles) {
+             double roll_rad, double max_reach_m, Eigen::Vector3d& angles) {
     const Vec2 hip = hip_joint(leg, x, z, pitch);
     const Vec2 d = ankle - hip;
     if (d.norm() > max_reach_m) ankle = hip + d * (max_reach_m / d.norm());
@@ -116,7 +119,7 @@ class LegSolver {
       q_[leg.ankle_q] = a[2];
       forward_kinematics(model_, q_, VecX(), data_);
       const Vec2 at = point_position(data_, leg.ankle_q, Vec2::Zero());
-      double angle = link_angle(data_, leg.ankle_q) - leg.foot_angle_rad;
+      double angle = link_angle(data_, leg.ankle_q) - leg.foot_angle_rad - roll_rad;
       angle = std::remainder(angle, 2.0 * M_PI);
       return Eigen::Vector3d(at.x() - ankle.x(), at.y() - ankle.y(), angle);
     };
@@ -207,12 +210,24 @@ struct FootPhase {
   double x0 = 0.0, x1 = 0.0;  // ankle x (planted: x0)
   double z0 = 0.0, z1 = 0.0;  // sole heights: swing from z0 to z1; planted: landing height z0
   double settle_s = 0.0;      // planted: time to go from z0 to the stance depth
+  double roll_from_s = 0.0;   // planted before a toe-rolled liftoff: the roll starts (else 0)
+  double roll_rad = 0.0;      // planted: the roll reached at t1; swing: the roll at liftoff
 };
 
 struct FootTarget {
-  double x = 0.0, z = 0.0;  // ankle x, sole height
+  double x = 0.0, z = 0.0;  // ankle x and sole height of the foot flat; rolled, where its toe
+                            // would be flat is where it is
+  double roll_rad = 0.0;    // heel up about the toe (toe_roll_rad)
   bool planted = true;
 };
+
+// Where the ankle is for a foot target: above the sole flat, or, rolled, turned about the toe.
+// A world angle δ more turns the foot's offsets by rotation_y(δ) (positive: heel up).
+Vec2 ankle_target(const LegKinematics& leg, const FootTarget& target) {
+  if (target.roll_rad == 0.0) return Vec2(target.x, target.z + leg.sole_depth_m);
+  const Vec2 toe(target.x + leg.toe_offset.x(), target.z + leg.sole_depth_m + leg.toe_offset.y());
+  return toe - rotation_y(target.roll_rad) * leg.toe_offset;
+}
 
 void check_positive(double v, const char* name) {
   if (!std::isfinite(v) || v <= 0.0)
@@ -260,6 +275,10 @@ void validate(const GaitParameters& p, double gravity) {
   check_positive(p.hip_speed_ratio, "hip_speed_ratio");
   check_non_negative(p.signal_lead_s, "signal_lead_s");
   check_non_negative(p.signal_off_delay_s, "signal_off_delay_s");
+  check_non_negative(p.toe_roll_rad, "toe_roll_rad");
+  if (p.toe_roll_rad >= 0.8)
+    throw InputError(fmt::format("gait: toe_roll_rad = {} rad is beyond a toe roll (< 0.8)",
+                                 p.toe_roll_rad));
   const double single = p.step_time_s - p.double_support_s;
   if (p.signal_off_delay_s + p.signal_lead_s >= single)
     throw InputError(fmt::format("gait: signal_off_delay_s + signal_lead_s = {} s must be shorter "
@@ -361,6 +380,16 @@ void plan_steps(const BipedKinematics& biped, const GaitParameters& p, WalkPlan&
     swing.x0 = step.from_x_m;
     swing.x1 = step.to_x_m;
     swing.z0 = -p.stance_compression_m;
+    FootPhase& trailing = plan.feet[step.swing_foot].back();
+    if (p.toe_roll_rad > 0.0 && trailing.t0 > -1e299) {
+      // The push-off: from a quarter of single support before the other foot lands to this
+      // liftoff the trailing foot rolls onto its toe, at the end unloaded to the ground's level.
+      trailing.t1 = step.liftoff_s;
+      trailing.roll_from_s = step.liftoff_s - p.double_support_s - 0.25 * single;
+      trailing.roll_rad = p.toe_roll_rad;
+      swing.roll_rad = p.toe_roll_rad;
+      swing.z0 = 0.0;
+    }
     swing.z1 = p.landing_height_m;
     plan.feet[step.swing_foot].push_back(swing);
     FootPhase land;
@@ -416,6 +445,13 @@ FootTarget foot_target(const WalkPlan& plan, const GaitParameters& p, int f, dou
       const double s = std::clamp((time_s - ph->t0) / ph->settle_s, 0.0, 1.0);
       target.z = ph->z0 + (stance_depth - ph->z0) * s;
     }
+    if (ph->roll_rad > 0.0 && time_s > ph->roll_from_s) {
+      const double u = smoothstep((time_s - ph->roll_from_s) / (ph->t1 - ph->roll_from_s));
+      // Unloaded over the roll's last 30 %: earlier, the hip is still behind the front foot's
+      // heel and the robot tips back over it.
+      target.z *= 1.0 - std::clamp((u - 0.7) / 0.3, 0.0, 1.0);
+      target.roll_rad = ph->roll_rad * u;
+    }
     target.planted = true;
   } else {
     const double s = std::clamp((time_s - ph->t0) / (ph->t1 - ph->t0), 0.0, 1.0);
@@ -423,6 +459,7 @@ FootTarget foot_target(const WalkPlan& plan, const GaitParameters& p, int f, dou
     // Leaves and arrives with zero vertical rate (no Kd kick at liftoff), peak at mid-swing.
     target.z = ph->z0 + (ph->z1 - ph->z0) * smoothstep(s) +
                (p.clearance_m - 0.5 * (ph->z0 + ph->z1)) * 16.0 * s * s * (1.0 - s) * (1.0 - s);
+    if (ph->roll_rad > 0.0) target.roll_rad = ph->roll_rad * (1.0 - smoothstep(2.0 * s));
     target.planted = false;
   }
   return target;
@@ -480,7 +517,8 @@ double capped_hip_height(BipedKinematics& biped, const WalkPlan& plan, const Gai
         reach_scale < 1.0 ? biped.solver.reach(leg, p.min_knee_rad * ramp_in(plan, p, time_s))
                           : leg.reach_m;
     const Vec2 off = rotation_y(pitch) * leg.hip_offset;
-    const double dx = x + off.x() - target[f].x;
+    const Vec2 ankle = ankle_target(leg, target[f]);
+    const double dx = x + off.x() - ankle.x();
     if (!target[f].planted && std::abs(dx) >= reach) continue;  // the IK pulls it in
     if (std::abs(dx) >= reach)
       throw InputError(fmt::format(
@@ -488,8 +526,7 @@ double capped_hip_height(BipedKinematics& biped, const WalkPlan& plan, const Gai
           "reach {:.3f} m (step_length_m or hip offsets too large)",
           time_s, biped.layout.feet[f].name, std::abs(dx), reach));
     reach_of[f] = reach;
-    const double za = target[f].z + leg.sole_depth_m;
-    z = std::min(z, za - off.y() + std::sqrt(reach * reach - dx * dx));
+    z = std::min(z, ankle.y() - off.y() + std::sqrt(reach * reach - dx * dx));
   }
   return z;
 }
@@ -516,8 +553,8 @@ VecX keyframe_pose(BipedKinematics& biped, const WalkPlan& plan, const GaitParam
   q[base.base_pitch] = pitch;
   for (int f = 0; f < 2; ++f) {
     const LegKinematics& leg = biped.legs[f];
-    const Vec2 ankle(target[f].x, target[f].z + leg.sole_depth_m);
-    biped.solver.solve(leg, x, z, pitch, ankle, reach_of[f], angles[f]);
+    biped.solver.solve(leg, x, z, pitch, ankle_target(leg, target[f]), target[f].roll_rad,
+                       reach_of[f], angles[f]);
     q[leg.hip_q] = angles[f][0];
     q[leg.knee_q] = angles[f][1];
     q[leg.ankle_q] = angles[f][2];

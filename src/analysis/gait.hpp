@@ -55,6 +55,10 @@ struct GaitParameters {
   double signal_lead_s = 0.03;   ///< swing foot's contact signal back on this long before touchdown
   double signal_off_delay_s = 0.04;  ///< swing foot's signal off this long after single support starts:
                                      ///< the servos lag the plan, the landing foot needs the time
+  double toe_roll_rad = 0.0;  ///< ankle push-off: the trailing foot rolls onto its toe by this
+                              ///< angle (heel up, about its front contact point) from late in the
+                              ///< other foot's single support to its own liftoff, unloaded at the
+                              ///< end, and is flat again by mid-swing (>= 0, < 0.8; 0: flat feet)
 
   // End: after the last touchdown the hip moves between the feet and the robot stands.
   double stop_time_s = 0.6;    ///< (> 0)
@@ -76,6 +80,9 @@ struct GaitParameterField {
   double GaitParameters::*real = nullptr;  ///< a real number, or
   int GaitParameters::*whole = nullptr;    ///< a whole number (set by rounding to the nearest)
   bool starts_line = false;                ///< a new line of the CSV's parameter block
+  /// Written only when it is not 0 and read as 0 when absent: a parameter added after the CSVs
+  /// of today were written (so that their bytes, paper_walk.csv's too, stay as they are).
+  bool optional = false;
 };
 
 /// Every field of the CSV's parameter block, in its order.

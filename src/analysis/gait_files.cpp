@@ -40,6 +40,7 @@ constexpr std::array kGaitParameterFields{
     GaitParameterField{"settle_time_s", &P::settle_time_s},
     GaitParameterField{"keyframe_interval_s", &P::keyframe_interval_s},
     GaitParameterField{"min_knee_rad", &P::min_knee_rad},
+    GaitParameterField{"toe_roll_rad", &P::toe_roll_rad, nullptr, true, true},
 };
 }  // namespace
 
@@ -119,7 +120,7 @@ std::optional<GaitParameters> read_gait_parameters(const std::filesystem::path& 
     seen[static_cast<std::size_t>(field - kGaitParameterFields.data())] = true;
   }
   for (std::size_t i = 0; i < seen.size(); ++i)
-    if (!seen[i])
+    if (!seen[i] && !kGaitParameterFields[i].optional)
       throw InputError(fmt::format("{}: '# parameters:' has no {} (bipedsim gait writes them all)",
                                    where, kGaitParameterFields[i].name));
   return p;
@@ -133,8 +134,9 @@ std::string trajectory_csv(const Gait& gait) {
         "# paper's PID servos; see docs/walking.md.\n";
   os << "# parameters:";
   for (const GaitParameterField& field : gait_parameter_fields())
-    os << (field.starts_line ? "\n#  " : "") << " " << field.name << " "
-       << (field.whole ? fmt::format("{}", p.*field.whole) : fmt::format("{}", p.*field.real));
+    if (!field.optional || gait_parameter(p, field) != 0.0)
+      os << (field.starts_line ? "\n#  " : "") << " " << field.name << " "
+         << (field.whole ? fmt::format("{}", p.*field.whole) : fmt::format("{}", p.*field.real));
   os << "\n";
   os << "# The scenario that runs it:\n";
   os << fmt::format("#   initial q: z_hip = {} m (drop {} m), everything else 0\n",

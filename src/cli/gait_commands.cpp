@@ -90,6 +90,12 @@ void register_gait_command(CLI::App& app, std::function<void(std::function<int()
                   "Hip x over the stance ankle when single support starts, m")
       ->capture_default_str();
   cmd->add_option("--hip-end", p.hip_end_m, "... and when it ends, m")->capture_default_str();
+  cmd->add_option("--toe-roll", p.toe_roll_rad,
+                  "Ankle push-off: the trailing foot rolls onto its toe by this angle (heel up,\n"
+                  "about its front contact point), from a quarter of single support before the\n"
+                  "other foot lands to its own liftoff, unloaded at the end; flat again by\n"
+                  "mid-swing. 0: the feet stay flat; the slow gait walks with 0.05, rad")
+      ->capture_default_str();
   cmd->add_option("--first-foot", p.first_swing_foot,
                   "Foot that steps first: 0 the model's first foot (foot_l), 1 the other")
       ->capture_default_str();
