@@ -253,11 +253,26 @@ TEST(PaperWalk, TheDefaultsFiguresAgreeWithTheReference) {
                      fast.joints[j].joint.c_str());
 }
 
+// The largest |q - q_reference| of the actuated joints over the rows of two runs' log.csv.
+double max_log_joint_difference(const Model& model, const fs::path& log, const fs::path& ref_log) {
+  const CsvTable a = read_csv_table(log), b = read_csv_table(ref_log);
+  double worst = 0.0;
+  for (int c : model.actuated_coordinates()) {
+    const auto& x = a.column(model.coordinate_names()[c]);
+    const auto& y = b.column(model.coordinate_names()[c]);
+    for (std::size_t k = 0; k < std::min(x.size(), y.size()); ++k)
+      worst = std::max(worst, std::abs(x[k] - y[k]));
+  }
+  return worst;
+}
+
 // The default on other gaits, not only the paper's walk, against CVODE at rtol 1e-8 (on the
-// paper's walk within 8e-9 rad of rtol 1e-10): the paper's walk on the no_pull ground (its toes rest
-// lightly and the integrator must not chatter them into another walk), 20 shorter, slower steps
-// (0.18 m, 0.5 s), and a slow gait (1.6 s steps with 1.1 s of double support). Each: the same
-// steps, the distance within 3 mm, the first step's 5 ms torques within 3 %.
+// paper's walk within 8e-9 rad of rtol 1e-10; walk_bench --family measures against 1e-10): the
+// paper's walk on the no_pull ground (its toes rest lightly and the integrator must not chatter
+// them into another walk), 20 shorter, slower steps (0.18 m, 0.5 s), a slow gait (1.6 s steps
+// with 1.1 s of double support) and the same with 10 ms keyframes and the 0.05 rad toe roll (the
+// trailing foot rolling onto its toe). Each: the same steps, the distance within 3 mm, the first
+// step's 5 ms torques within 3 %, the joints within 1e-3 rad at every 1 kHz sample.
 TEST(PaperWalk, TheDefaultHoldsOnOtherGaitsAndGrounds) {
   const fs::path model_file = kRoot / "examples" / "models" / "paper_biped.yaml";
   const Model model = load_model(model_file);
@@ -269,17 +284,25 @@ TEST(PaperWalk, TheDefaultHoldsOnOtherGaitsAndGrounds) {
   GaitParameters slow;
   slow.step_time_s = 1.6;
   slow.double_support_s = 1.1;
+  GaitParameters toe_roll = slow;
+  toe_roll.keyframe_interval_s = 0.01;
+  toe_roll.toe_roll_rad = 0.05;
   struct Member {
     std::string name;
     fs::path scenario;
     std::vector<Override> overrides;
+    double joint_limit_rad = 1e-3;
   };
+  // The no_pull ground's walk misses 1e-3 rad (its resting toes take other contact branches
+  // than CVODE's; docs/walk_bench.md has the figure): held to 1e-2 until the default meets it.
   const std::vector<Member> family = {
-      {"no_pull", kPaperWalk, {{"ground.mode", "no_pull"}}},
+      {"no_pull", kPaperWalk, {{"ground.mode", "no_pull"}}, 1e-2},
       {"short_steps", write_gait_files(model, make_gait(model, short_steps), model_file.string(),
                                        dir / "short_steps", "walk").scenario, {}},
       {"slow", write_gait_files(model, make_gait(model, slow), model_file.string(), dir / "slow",
-                                "walk").scenario, {}}};
+                                "walk").scenario, {}},
+      {"toe_roll", write_gait_files(model, make_gait(model, toe_roll), model_file.string(),
+                                    dir / "toe_roll", "walk").scenario, {}}};
   for (const Member& m : family) {
     SCOPED_TRACE(m.name);
     std::vector<Override> reference_overrides = m.overrides;
@@ -301,6 +324,12 @@ TEST(PaperWalk, TheDefaultHoldsOnOtherGaitsAndGrounds) {
                 0.03 * std::abs(ref.first_hip_min_filtered_Nm));
     EXPECT_NEAR(w.first_hip_max_filtered_Nm, ref.first_hip_max_filtered_Nm,
                 0.03 * std::abs(ref.first_hip_max_filtered_Nm));
+    EXPECT_EQ(fast.rows, reference.rows);
+    const double joint_error = max_log_joint_difference(
+        model, dir / (m.name + "_fast") / "log.csv", dir / (m.name + "_reference") / "log.csv");
+    std::printf("%s: the default's joints within %.2e rad of the reference's\n", m.name.c_str(),
+                joint_error);
+    EXPECT_LE(joint_error, m.joint_limit_rad);
   }
 }
 
