@@ -39,7 +39,7 @@ endfunction()
 
 include(GNUInstallDirs)
 bipedsim_layer(core PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)
-bipedsim_layer(io PUBLIC bipedsim_core nlohmann_json::nlohmann_json)
+bipedsim_layer(io PUBLIC bipedsim_core nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 bipedsim_layer(model PUBLIC bipedsim_core PRIVATE bipedsim_io PkgConfig::URDFDOM)
 bipedsim_layer(dynamics PUBLIC bipedsim_model)
 bipedsim_layer(control PUBLIC bipedsim_dynamics)

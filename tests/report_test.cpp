@@ -20,6 +20,7 @@
 
 #include "model/model.hpp"
 #include "report/animation.hpp"
+#include "io/background_csv.hpp"
 #include "io/csv.hpp"
 #include "io/external_tool.hpp"
 #include "report/figures.hpp"
@@ -415,6 +416,37 @@ TEST(Csv, ReadsBackWhatTheWriterWroteAndNamesTheBadLine) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.csv:3:"), std::string::npos) << e.what();
   }
+}
+
+TEST(Csv, TheBackgroundWriterWritesTheSameBytesAndKeepsAHalfRunPartial) {
+  // 1,000 rows cross three of its 256-row blocks and end inside a fourth: the file is the one
+  // CsvWriter writes, byte for byte. Without commit() it stays under its partial name.
+  const fs::path dir = temp_dir("background_csv");
+  const std::vector<std::string> header{"time_s", "a", "b"};
+  {
+    CsvWriter plain(dir / "plain.csv");
+    BackgroundCsvWriter background(dir / "background.csv", header);
+    plain.header(header);
+    for (int r = 0; r < 1000; ++r) {
+      const std::vector<double> row{r * 1e-3, std::sin(r * 0.1) * 1e5, r % 7 ? 1.0 / r : NAN};
+      plain.row(row);
+      background.row(row);
+    }
+    EXPECT_THROW(background.row(std::vector<double>{1.0}), std::invalid_argument);
+    plain.commit();
+    background.commit();
+  }
+  EXPECT_EQ(slurp(dir / "background.csv"), slurp(dir / "plain.csv"));
+  EXPECT_EQ(read_csv_table(dir / "background.csv").rows(), 1000u);
+  {
+    BackgroundCsvWriter unfinished(dir / "unfinished.csv", header);
+    for (int r = 0; r < 300; ++r) unfinished.row(std::vector<double>{r * 1.0, 0.0, 0.0});
+  }
+  EXPECT_FALSE(fs::exists(dir / "unfinished.csv"));
+  ASSERT_TRUE(fs::exists(dir / "unfinished.csv.partial"));
+  fs::rename(dir / "unfinished.csv.partial", dir / "unfinished.csv");
+  EXPECT_EQ(read_csv_table(dir / "unfinished.csv").rows(), 300u);  // every row it was given
+  EXPECT_THROW(BackgroundCsvWriter(dir / "empty.csv", {}), std::invalid_argument);
 }
 
 TEST(Progress, LineShowsFractionElapsedAndRemainingTime) {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "dynamics/dynamics.hpp"
+#include "io/background_csv.hpp"
 #include "io/csv.hpp"
 #include "io/json.hpp"
 
@@ -479,11 +480,8 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
     state = system.initial_state(scenario.initial.time_s, scenario.initial.q, scenario.initial.qd);
 
   const std::vector<std::string> columns = log_columns(system);
-  std::optional<CsvWriter> csv;
-  if (files.log) {
-    csv.emplace(run.log_path);
-    csv->header(columns);
-  }
+  std::optional<BackgroundCsvWriter> csv;
+  if (files.log) csv.emplace(run.log_path, columns);
   std::vector<double> row(columns.size());
   RobotOutputs out = system.make_outputs();
   RunStatistics statistics(system, scenario.fall, run);
