@@ -293,11 +293,10 @@ TEST(PaperWalk, TheDefaultHoldsOnOtherGaitsAndGrounds) {
     std::vector<Override> overrides;
     double joint_limit_rad = 1e-3;
   };
-  // The no_pull ground's walk misses 1e-3 rad: 1.6e-3 rad at 5.68 s, where a resting toe takes
-  // another contact branch than CVODE's (342 events against 247; docs/walk_bench.md). Held to
-  // 3e-3 until the default meets it (before the linearisation followed the held toes: 5.2e-3).
+  // On the no_pull ground the resting toes' forces reach zero and come back (kinks of the
+  // right-hand side, isolated in 10 µs substeps): 8.9e-4 rad, 256 events against CVODE's 247.
   const std::vector<Member> family = {
-      {"no_pull", kPaperWalk, {{"ground.mode", "no_pull"}}, 3e-3},
+      {"no_pull", kPaperWalk, {{"ground.mode", "no_pull"}}},
       {"short_steps", write_gait_files(model, make_gait(model, short_steps), model_file.string(),
                                        dir / "short_steps", "walk").scenario, {}},
       {"slow", write_gait_files(model, make_gait(model, slow), model_file.string(), dir / "slow",

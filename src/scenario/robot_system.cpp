@@ -33,6 +33,10 @@ RobotSystem::RobotSystem(RobotSetup setup)
   if (setup_.trajectory && setup_.trajectory->interpolation() == Interpolation::linear &&
       !setup_.servos.empty())
     for (double t : setup_.trajectory->time_s()) event_times_.push_back(t);
+  may_kink_ = setup_.ground && (setup_.contact.mode == GroundMode::no_pull ||
+                                setup_.contact.coulomb_mu.has_value());
+  for (const JointServo& servo : setup_.servos)
+    if (servo.torque_limit_Nm) may_kink_ = true;
   std::sort(event_times_.begin(), event_times_.end());
   event_times_.erase(std::unique(event_times_.begin(), event_times_.end()), event_times_.end());
 }
@@ -125,8 +129,10 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
   return true;
 }
 
-// Bits: each servo at its torque limit, then the contact's (GroundContact::smooth_branch).
+// Bits: each servo at its torque limit, then the contact's (GroundContact::smooth_branch). A
+// robot without torque limits, on the paper's ground without a Coulomb limit, has one branch.
 std::uint64_t RobotSystem::smooth_branch(double t, const SimState& state) {
+  if (!may_kink_) return 0;
   kinematics_at(state);
   if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
   std::uint64_t bits = 0;

@@ -120,6 +120,7 @@ class RobotSystem final : public System {
   // data_'s placements and velocities are those of this q, qd (when valid): see kinematics_at.
   VecX kinematics_q_, kinematics_qd_;
   bool kinematics_valid_ = false;
+  bool may_kink_ = false;  // a force law can switch branch (see smooth_branch)
 };
 
 }  // namespace bipedsim

@@ -96,6 +96,13 @@ constexpr double kGuardTolerance = 1e-12;
 constexpr double kLocateResidual = 1e-10;
 // The shortest substep the error control takes; one this short is taken whatever its error.
 constexpr double kMinSubstep_s = 1e-9;
+// With error control, a substep across a kink of the right-hand side (System::smooth_branch
+// differs at its ends: a ground point's force reaching zero on the no_pull ground, a foot
+// starting to slip, a servo reaching its limit) is at most this long. The error estimate of a
+// second-order pair does not see a jump in f's derivative well; on the no_pull walk the resting
+// toes then took other contact branches than CVODE's (docs/walk_bench.md). 1e-5 s: shorter
+// steps changed the walk by less than 1e-6 rad.
+constexpr double kKinkStep_s = 1e-5;
 
 // Illinois regula falsi over a bracket (a, b] of a function w with w(a) <= 0 < w(b): the secant
 // point, and the update that halves the value kept at an end that stays twice running.
@@ -315,7 +322,8 @@ class FixedStepper {
 
  private:
   // One step from start_ (== state) toward t_stop, h away: the whole of it, or with error control
-  // the longest substep whose error passes (tried from the proposal, shrunk on failure). Leaves
+  // the longest substep whose error passes (tried from the proposal, shrunk on failure) and that
+  // does not cross a kink of the right-hand side unless it is at most kKinkStep_s long. Leaves
   // `state` at the end of what was taken and returns its length.
   double take_step(SimState& state, double h, double t_stop) {
     const ErrorControl& control = options_.error_control;
@@ -325,8 +333,15 @@ class FixedStepper {
       return h;
     }
     double trial = std::min(h, proposal_);
+    const std::uint64_t branch = system_.smooth_branch(start_.time_s, start_);
     while (true) {
       const double error = integrator_.step_estimated(system_, state, trial, control);
+      if (trial > kKinkStep_s && system_.smooth_branch(state.time_s, state) != branch) {
+        ++rejected_;  // across a kink: halved until the kink lies within a short step
+        trial = std::max(0.5 * trial, kKinkStep_s);
+        copy_state(start_, state);
+        continue;
+      }
       // The classic controller for an embedded pair of orders 2(1): h ∝ error^(-1/2).
       const double factor = std::clamp(0.9 / std::sqrt(std::max(error, 1e-12)), 0.1, 5.0);
       if (error <= 1.0 || trial <= kMinSubstep_s) {
