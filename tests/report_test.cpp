@@ -219,7 +219,19 @@ TEST(Report, RunWritesValidFiguresAnimationSnapshotsAndPage) {
         EXPECT_NE(svg_text.find(s.title), std::string::npos) << f.name << ": " << s.title;
     }
     EXPECT_NE(svg_text.find("time (s)"), std::string::npos) << f.name;
+    // The data it was drawn from, beside its script: the figure's columns at no more rows than
+    // the log has (a 1 s log at 1 kHz has fewer rows than 1000 px can reduce, so no bound here;
+    // figure_data_test checks the reduction).
+    const CsvTable data = read_csv_table(dir / "figures" / (f.name + ".csv"));
+    EXPECT_EQ(data.columns.front(), "time_s") << f.name;
+    EXPECT_LE(data.rows(), read_csv_table(dir / "log.csv").rows()) << f.name;
+    EXPECT_NE(slurp(dir / "figures" / (f.name + ".gp")).find("figures/" + f.name + ".csv"),
+              std::string::npos) << f.name;
   }
+  // `cd DIR && gnuplot figures/<name>.gp` redraws a figure from the folder alone.
+  fs::remove(dir / "figures" / "com_cop.png");
+  EXPECT_EQ(shell("cd '" + dir.string() + "' && gnuplot figures/com_cop.gp", dir).exit_code, 0);
+  EXPECT_EQ(png_size(dir / "figures" / "com_cop.png").first, 1000);
   const std::string ankle = slurp(dir / "figures" / "joint_ankle_r.svg");
   for (const char* title : {"desired ankle_r", "torque ankle_r", "measured ankle_r", "torque (N·m)"})
     EXPECT_NE(ankle.find(title), std::string::npos) << title;
@@ -308,23 +320,14 @@ TEST(Report, PicturesFollowTheLog) {
   const Model model = load_model((dir / "model.yaml").string());
   CsvTable log = read_csv_table(dir / "log.csv");
   const std::vector<FigureSpec> figures = standard_figures(model, log.columns);
-  write_figures(dir, figures, log.columns);
+  write_figures(dir, figures, log);
   const std::string hip_before = slurp(dir / "figures" / "joint_hip_l.svg");
   const std::string com_before = slurp(dir / "figures" / "com_cop.svg");
 
   // Change the left hip's torque in the log (a 50 N*m offset) and draw again.
   for (double& v : log.values[static_cast<std::size_t>(log.column_index("hip_l_torque_Nm"))]) v += 50.0;
-  {
-    CsvWriter writer(dir / "log.csv");
-    writer.header(log.columns);
-    std::vector<double> row(log.columns.size());
-    for (std::size_t r = 0; r < log.rows(); ++r) {
-      for (std::size_t c = 0; c < row.size(); ++c) row[c] = log.values[c][r];
-      writer.row(row);
-    }
-    writer.commit();
-  }
-  write_figures(dir, figures, log.columns);
+  write_csv_table(dir / "log.csv", log);
+  write_figures(dir, figures, read_csv_table(dir / "log.csv"));
   EXPECT_NE(slurp(dir / "figures" / "joint_hip_l.svg"), hip_before) << "the hip plot ignored the log";
   EXPECT_EQ(slurp(dir / "figures" / "com_cop.svg"), com_before) << "a plot changed without its data";
 }
@@ -342,6 +345,14 @@ TEST(Report, PlotCommandDrawsNamedColumnsAsSvgOrPng) {
   for (const char* text : {"hip_l_torque_Nm", "ankle_r_torque_Nm", "value (N·m)", "time (s)"})
     EXPECT_NE(svg.find(text), std::string::npos) << text;
   EXPECT_TRUE(fs::exists(dir / "torques.gp"));
+  EXPECT_EQ(read_csv_table(dir / "torques.csv").columns,
+            (std::vector<std::string>{"time_s", "hip_l_torque_Nm", "ankle_r_torque_Nm"}));
+  // Its data would overwrite the log: refused, the log untouched.
+  const std::string log_text = slurp(log);
+  o = bipedsim("plot '" + log + "' com_z_m -o '" + (dir / "log.svg").string() + "'", dir);
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("the log itself"), std::string::npos) << o.err;
+  EXPECT_EQ(slurp(log), log_text);
   o = bipedsim("plot '" + log + "' com_z_m --x com_x_m -o '" + (dir / "path.png").string() + "'", dir);
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_TRUE(starts_with_bytes(dir / "path.png", kPngMagic));

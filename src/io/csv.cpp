@@ -126,6 +126,17 @@ void CsvWriter::commit() {
                                                                ec.message());
 }
 
+void write_csv_table(const std::filesystem::path& path, const CsvTable& table) {
+  CsvWriter csv(path);
+  csv.header(table.columns);
+  std::vector<double> row(table.columns.size());
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    for (std::size_t c = 0; c < table.columns.size(); ++c) row[c] = table.values[c][i];
+    csv.row(row);
+  }
+  csv.commit();
+}
+
 void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path partial = partial_name(path);
   std::FILE* file = std::fopen(partial.c_str(), "wb");
@@ -217,6 +228,80 @@ CsvTable read_csv_table(const std::filesystem::path& path) {
     }
   }
   if (line_number == 0) throw InputError(where(0), "empty file: expected a header line");
+  return table;
+}
+
+namespace {
+
+// The cells of one CSV record starting at `line` (RFC 4180: a quoted cell may hold commas,
+// doubled quotes and newlines; a record that ends inside quotes goes on with the next line of
+// `in`), each with its 1-based column in its line.
+std::vector<std::pair<std::string, int>> record_cells(std::string line, std::istream& in,
+                                                      int& line_number) {
+  std::vector<std::pair<std::string, int>> cells(1, {"", 1});
+  bool quoted = false;
+  for (std::size_t i = 0;; ++i) {
+    if (i == line.size()) {
+      std::string next;
+      if (!quoted || !std::getline(in, next)) break;
+      ++line_number;
+      line += '\n' + next;
+    }
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      cells.back().first += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      const std::size_t line_start = line.rfind('\n', i);
+      const std::size_t line_begin = line_start == std::string::npos ? 0 : line_start + 1;
+      cells.push_back({"", static_cast<int>(i - line_begin) + 2});
+    } else {
+      cells.back().first += c;
+    }
+  }
+  std::string& last = cells.back().first;
+  if (!last.empty() && last.back() == '\r') last.pop_back();
+  return cells;
+}
+
+}  // namespace
+
+CsvTable read_csv_columns(const std::filesystem::path& path,
+                          const std::vector<std::string>& names) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open for reading", path);
+  std::string line;
+  int line_number = 0;
+  if (!std::getline(in, line))
+    throw InputError(SourceLocation{path.string(), 0, 0}, "empty file: expected a header line");
+  ++line_number;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::vector<std::string> header = split_header(line);
+  std::vector<std::size_t> index;  // of each name in the header
+  for (const std::string& name : names) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    if (at == header.end())
+      throw InputError(SourceLocation{path.string(), 1, 0}, "no column '" + name + "'");
+    index.push_back(static_cast<std::size_t>(at - header.begin()));
+  }
+  CsvTable table(names);
+  while (std::getline(in, line)) {
+    const int record_line = ++line_number;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = record_cells(line, in, line_number);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const auto& [cell, column] =
+          index[k] < cells.size() ? cells[index[k]] : std::pair<std::string, int>{"", 0};
+      char* end = nullptr;
+      const double value = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || *end != '\0')
+        throw InputError(SourceLocation{path.string(), record_line, column},
+                         fmt::format("column '{}': expected a number, found '{}'", names[k], cell));
+      table.values[k].push_back(value);
+    }
+  }
   return table;
 }
 

@@ -74,6 +74,16 @@ std::vector<std::string> read_csv_header(const std::filesystem::path& path);
 /// Throws InputError naming the file and line of the first malformed line.
 CsvTable read_csv_table(const std::filesystem::path& path);
 
+/// The named columns of a CSV file with a header line, read as numbers as read_csv_table reads
+/// them; the other columns are skipped whatever they hold (text, RFC 4180 quoted cells, as
+/// CsvWriter::text_row writes them). Throws InputError for a name the header lacks, or naming
+/// the file, line and column of a named cell that is not a number.
+CsvTable read_csv_columns(const std::filesystem::path& path, const std::vector<std::string>& names);
+
+/// Writes `table` (header and rows, as CsvWriter writes them) to `path`, through `<path>.partial`.
+/// Throws InputError on failure.
+void write_csv_table(const std::filesystem::path& path, const CsvTable& table);
+
 /// Writes `text` to `<path>.partial` and renames it to `path`. Throws InputError on failure.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 

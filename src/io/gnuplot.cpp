@@ -40,17 +40,6 @@ void run_gnuplot(const std::filesystem::path& gnuplot,
 
 namespace {
 
-void write_table_csv(const std::filesystem::path& path, const CsvTable& table) {
-  CsvWriter csv(path);
-  csv.header(table.columns);
-  std::vector<double> row(table.columns.size());
-  for (std::size_t i = 0; i < table.rows(); ++i) {
-    for (std::size_t c = 0; c < table.columns.size(); ++c) row[c] = table.values[c][i];
-    csv.row(row);
-  }
-  csv.commit();
-}
-
 // The script of write_plot: one panel a line of `panels`, drawn from `csv` into `png`.
 std::string plot_script(const std::filesystem::path& script, const std::filesystem::path& csv,
                         const std::filesystem::path& png, const CsvTable& table,
@@ -99,7 +88,7 @@ PlotFiles write_plot(const std::filesystem::path& file, const CsvTable& table,
   std::filesystem::path png = stem;
   png += ".png";
 
-  write_table_csv(files.csv, table);
+  write_csv_table(files.csv, table);
   write_file_atomically(files.script,
                         plot_script(files.script, files.csv, png, table, title, panels, log_x));
   const auto gnuplot = find_on_path("gnuplot");

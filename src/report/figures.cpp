@@ -1,8 +1,12 @@
 #include "report/figures.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <system_error>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -10,6 +14,7 @@
 #include "io/csv.hpp"
 #include "io/external_tool.hpp"
 #include "io/gnuplot.hpp"
+#include "report/figure_data.hpp"
 
 namespace bipedsim {
 namespace {
@@ -32,8 +37,27 @@ int gnuplot_column(const std::vector<std::string>& columns, const std::string& n
   return static_cast<int>(it - columns.begin()) + 1;
 }
 
-constexpr int kFigureWidth_px = 1000;
 constexpr int kPanelHeight_px = 260;
+
+// Figures dealt to at most `processes` groups, the most work first to the least loaded group,
+// so that the groups' gnuplot processes end about together. Each group in figure order.
+std::vector<std::vector<std::size_t>> balanced_groups(const std::vector<double>& work,
+                                                      std::size_t processes) {
+  std::vector<std::size_t> order(work.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return work[a] > work[b]; });
+  std::vector<std::vector<std::size_t>> groups(std::min(processes, work.size()));
+  std::vector<double> load(groups.size(), 0.0);
+  for (std::size_t figure : order) {
+    const auto least =
+        static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    groups[least].push_back(figure);
+    load[least] += work[figure];
+  }
+  for (auto& group : groups) std::sort(group.begin(), group.end());
+  return groups;
+}
 
 }  // namespace
 
@@ -159,30 +183,62 @@ std::string figure_script(const FigureSpec& figure, const std::vector<std::strin
   return gp;
 }
 
+std::filesystem::path find_gnuplot() {
+  return require_tool("gnuplot", "gnuplot-nox", "to draw the figures");
+}
+
 std::vector<FigureFiles> write_figures(const std::filesystem::path& run_dir,
-                                       const std::vector<FigureSpec>& figures,
-                                       const std::vector<std::string>& log_columns,
+                                       const std::vector<FigureSpec>& figures, const CsvTable& log,
                                        const std::function<void(int, int)>& on_figure) {
-  const std::filesystem::path gnuplot = require_tool("gnuplot", "gnuplot-nox", "to draw the figures");
+  const std::filesystem::path gnuplot = find_gnuplot();
   std::filesystem::create_directories(run_dir / "figures");
   std::vector<FigureFiles> files;
-  std::vector<std::filesystem::path> scripts, outputs;
+  std::vector<double> work;  // points drawn: gnuplot's time goes with them
   for (const FigureSpec& figure : figures) {
     const std::string stem = "figures/" + figure.name;
-    FigureFiles f{figure.name, figure.title, stem + ".gp", stem + ".png", stem + ".svg"};
+    FigureFiles f{figure.name, figure.title, stem + ".gp", stem + ".png", stem + ".svg",
+                  stem + ".csv"};
+    const CsvTable data = figure_data(figure, log, kFigureWidth_px);
+    write_csv_table(run_dir / f.data, data);
     write_file_atomically(run_dir / f.script,
-                          figure_script(figure, log_columns, "log.csv", stem));
+                          figure_script(figure, data.columns, f.data.string(), stem));
     // A stale picture must not pass for a new one when gnuplot fails.
     std::error_code ec;
     std::filesystem::remove(run_dir / f.png, ec);
     std::filesystem::remove(run_dir / f.svg, ec);
-    scripts.push_back(f.script);
-    outputs.insert(outputs.end(), {f.png, f.svg});
+    std::size_t series = 0;
+    for (const PlotPanel& panel : figure.panels) series += panel.series.size();
+    work.push_back(static_cast<double>(data.rows() * std::max<std::size_t>(1, series)));
     files.push_back(f);
   }
-  if (!scripts.empty()) run_gnuplot(gnuplot, scripts, run_dir, outputs);
+  const auto groups =
+      balanced_groups(work, std::max(1u, std::thread::hardware_concurrency()));
   const int total = static_cast<int>(figures.size());
-  if (on_figure) on_figure(total, total);
+  std::vector<std::exception_ptr> errors(groups.size());
+  std::mutex report;
+  int done = 0;
+  {
+    std::vector<std::jthread> processes;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      processes.emplace_back([&, g] {
+        try {
+          std::vector<std::filesystem::path> scripts, outputs;
+          for (std::size_t k : groups[g]) {
+            scripts.push_back(files[k].script);
+            outputs.insert(outputs.end(), {files[k].png, files[k].svg});
+          }
+          run_gnuplot(gnuplot, scripts, run_dir, outputs);
+          const std::lock_guard lock(report);
+          done += static_cast<int>(groups[g].size());
+          if (on_figure) on_figure(done, total);
+        } catch (...) {
+          errors[g] = std::current_exception();
+        }
+      });
+  }  // every process has ended here
+  for (const std::exception_ptr& error : errors)
+    if (error) std::rethrow_exception(error);
+  if (on_figure && total == 0) on_figure(0, 0);
   return files;
 }
 
@@ -221,13 +277,23 @@ void plot_log_columns(const std::filesystem::path& log, const std::vector<std::s
   if (x_column == "time_s") figure.x_label = "time (s)";
   std::filesystem::path stem = std::filesystem::absolute(output);
   stem.replace_extension();
-  const std::string script = figure_script(
-      figure, header, std::filesystem::absolute(log).string(), stem.string(), {format});
-  std::filesystem::path script_path = stem;
+  std::filesystem::path data_path = stem, script_path = stem;
+  data_path += ".csv";
   script_path += ".gp";
-  write_file_atomically(script_path, script);
-  const std::filesystem::path gnuplot = require_tool("gnuplot", "gnuplot-nox", "to draw the plot");
   std::error_code ec;
+  if (std::filesystem::equivalent(data_path, log, ec))
+    throw InputError(SourceLocation{output.string(), 0, 0},
+                     "the plot's data would go to " + data_path.string() +
+                         ", which is the log itself: name the output differently");
+  std::vector<std::string> used = {x_column};
+  for (const std::string& column : columns)
+    if (std::find(used.begin(), used.end(), column) == used.end()) used.push_back(column);
+  // Only the columns drawn are read: a sweep's table has text columns beside its numbers.
+  const CsvTable data = figure_data(figure, read_csv_columns(log, used), kFigureWidth_px);
+  write_csv_table(data_path, data);
+  write_file_atomically(script_path, figure_script(figure, data.columns, data_path.string(),
+                                                   stem.string(), {format}));
+  const std::filesystem::path gnuplot = require_tool("gnuplot", "gnuplot-nox", "to draw the plot");
   std::filesystem::remove(output, ec);
   run_gnuplot(gnuplot, {script_path}, std::filesystem::current_path(),
               {std::filesystem::absolute(output)});

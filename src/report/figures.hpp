@@ -2,7 +2,8 @@
 // Figures: plots of a run's log drawn by gnuplot (Debian gnuplot-nox), as PNG and SVG.
 //
 // The standard figures of a run (DIR/figures/<name>.{png,svg}, each with the gnuplot script
-// <name>.gp that drew it from DIR/log.csv; `cd DIR && gnuplot figures/<name>.gp` redraws it):
+// <name>.gp that drew it and the data it read, <name>.csv; `cd DIR && gnuplot figures/<name>.gp`
+// redraws it):
 //   joint_<joint>   per servo: desired angle, servo torque, measured angle over time (the
 //                   paper's figures 6 and 7)
 //   contact_<foot>  per foot: the normal force at each of its contact points and the friction
@@ -10,12 +11,16 @@
 //   com_cop         centre of mass (x and z) and centre of pressure (x)
 //   tracking_error  desired - measured angle of every servo joint
 // Every series is a log column (or the difference of two), so the pictures change when the log
-// does and nothing is computed twice.
+// does and nothing is computed twice. <name>.csv holds the log columns the figure uses at the
+// rows its 1000 px can show: per pixel column the first, last, lowest and highest sample of each
+// series (report/figure_data.hpp), so every peak is drawn; a non-monotone x keeps every row.
+// The figures are drawn by as many gnuplot processes as there are cores.
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "io/csv.hpp"
 #include "model/model.hpp"
 
 namespace bipedsim {
@@ -59,23 +64,31 @@ std::string figure_script(const FigureSpec& figure, const std::vector<std::strin
                           const std::string& log_file, const std::string& output_stem,
                           const std::vector<std::string>& formats = {"png", "svg"});
 
+/// Width of every figure, pixels; its data keeps what this many pixel columns can show.
+inline constexpr int kFigureWidth_px = 1000;
+
 /// The files of one drawn figure, relative to the run folder.
 struct FigureFiles {
   std::string name, title;
-  std::filesystem::path script, png, svg;
+  std::filesystem::path script, png, svg, data;
 };
 
-/// Writes DIR/figures/<name>.gp for every figure and runs gnuplot on them in DIR (one
-/// process), reading DIR/log.csv. `on_figure(done, total)` is called when they are drawn. Throws MissingToolError without
-/// gnuplot, std::runtime_error quoting gnuplot when it fails.
+/// gnuplot's path on PATH; throws MissingToolError naming its Debian package when it is not.
+std::filesystem::path find_gnuplot();
+
+/// Writes DIR/figures/<name>.csv (figure_data of `log`) and <name>.gp for every figure and runs
+/// gnuplot on them in DIR, in std::thread::hardware_concurrency() processes (at least one) side
+/// by side, the figures dealt so that they end about together. `on_figure(done, total)` is
+/// called as each process ends, one call at a time, from the thread waiting on it. Throws
+/// MissingToolError without gnuplot, std::runtime_error quoting gnuplot when it fails.
 std::vector<FigureFiles> write_figures(const std::filesystem::path& run_dir,
-                                       const std::vector<FigureSpec>& figures,
-                                       const std::vector<std::string>& log_columns,
+                                       const std::vector<FigureSpec>& figures, const CsvTable& log,
                                        const std::function<void(int, int)>& on_figure = {});
 
 /// `bipedsim plot`: the named columns of a CSV log over `x_column`, in one panel, into `output`
-/// (.png or .svg, by its extension); the script goes beside it as <stem>.gp. Throws InputError
-/// for an unknown column or extension.
+/// (.png or .svg, by its extension); the script goes beside it as <stem>.gp, the data it reads
+/// (figure_data of the log) as <stem>.csv. Throws InputError for an unknown column or extension,
+/// or when <stem>.csv is the log itself.
 void plot_log_columns(const std::filesystem::path& log, const std::vector<std::string>& columns,
                       const std::filesystem::path& output, const std::string& x_column = "time_s");
 

@@ -42,9 +42,8 @@ ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions
   validate(options.animation);
   const Json summary = read_run_summary(dir / "summary.json");
   const Model model = load_run_model(dir, summary);
-  CsvTable table = read_csv_table(dir / "log.csv");
-  const std::vector<std::string> columns = table.columns;
-  const RobotLogReader log(model, std::move(table));
+  const RobotLogReader log(model, read_csv_table(dir / "log.csv"));
+  const std::vector<std::string>& columns = log.log().columns;
 
   const std::vector<FigureSpec> specs = standard_figures(model, columns);
   const int frames = animation_frame_count(log.end_time_s() - log.start_time_s(),
@@ -59,7 +58,7 @@ ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions
 
   ReportSummary made;
   if (progress) progress->set_label("figures  ");
-  made.contents.figures = write_figures(dir, specs, columns, [&](int done, int) {
+  made.contents.figures = write_figures(dir, specs, log.log(), [&](int done, int) {
     advance(figure_work * done);
   });
   const double after_figures = figure_work * static_cast<double>(specs.size());
