@@ -15,6 +15,10 @@
 
 namespace bipedsim {
 
+std::filesystem::path find_ffmpeg() {
+  return require_tool("ffmpeg", "ffmpeg", "to encode the animation");
+}
+
 int animation_frame_count(double duration_s, double fps, double slowmo) {
   return static_cast<int>(std::llround(std::max(0.0, duration_s) * slowmo * fps)) + 1;
 }
@@ -102,7 +106,7 @@ AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
                                const AnimationOptions& options,
                                const std::function<void(int, int)>& on_frame) {
   validate(options);
-  const std::filesystem::path ffmpeg = require_tool("ffmpeg", "ffmpeg", "to encode the animation");
+  const std::filesystem::path ffmpeg = find_ffmpeg();
   AnimationFiles files{run_dir / "animation.mp4", run_dir / "animation.gif", 0, 0.0};
   const std::filesystem::path ffmpeg_log = run_dir / "animation.ffmpeg.log";
 
@@ -117,18 +121,27 @@ AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
 
   // Cairo's ARGB32 is a native-endian 32-bit word: bytes B, G, R, A on little-endian machines.
   const char* pixel_format = std::endian::native == std::endian::little ? "bgra" : "argb";
-  const std::string command =
-      fmt::format("{} -hide_banner -loglevel error -y -f rawvideo -pix_fmt {} -s {}x{} -r {} -i - "
-                  "-c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart "
-                  "-f mp4 {} >{} 2>&1",
-                  shell_quote(ffmpeg.string()), pixel_format, options.width_px, options.height_px,
-                  options.fps, shell_quote(partial(files.mp4).string()),
-                  shell_quote(ffmpeg_log.string()));
+  // One ffmpeg reads the frames once and writes both files: the MP4 as they come, the GIF at
+  // its own rate and width with a palette made for it (palettegen/paletteuse), so the few
+  // colours of the drawing stay clean.
+  const std::string filter = fmt::format(
+      "[0:v]split[mp4][g];[g]fps={},scale={}:-2:flags=lanczos,split[a][b];"
+      "[a]palettegen=max_colors=64[p];[b][p]paletteuse[gif]",
+      options.gif_fps, std::min(options.gif_width_px, options.width_px));
+  const std::string command = fmt::format(
+      "{} -hide_banner -loglevel error -y -f rawvideo -pix_fmt {} -s {}x{} -r {} -i - "
+      "-filter_complex {} -map [mp4] -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p "
+      "-movflags +faststart -f mp4 {} -map [gif] -f gif {} >{} 2>&1",
+      shell_quote(ffmpeg.string()), pixel_format, options.width_px, options.height_px,
+      options.fps, shell_quote(filter), shell_quote(partial(files.mp4).string()),
+      shell_quote(partial(files.gif).string()), shell_quote(ffmpeg_log.string()));
   bool written = true;
   int status = 0;
   {
     IgnoreSigpipe guard;
-    std::FILE* pipe = popen(command.c_str(), "w");
+    // "e": no other program started meanwhile (the figures' gnuplot) holds the pipe open, so
+    // ffmpeg sees the end of the frames when this one closes it.
+    std::FILE* pipe = popen(command.c_str(), "we");
     if (pipe == nullptr) throw std::runtime_error("cannot start ffmpeg: " + command);
     Surface frame(options.width_px, options.height_px);
     DynamicsData data(model);
@@ -150,22 +163,10 @@ AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
     status = pclose(pipe);
   }
   if (!written || status != 0)
-    throw std::runtime_error(fmt::format("ffmpeg failed to encode {} (status {}): {}",
-                                         files.mp4.string(), status, file_tail(ffmpeg_log)));
+    throw std::runtime_error(fmt::format("ffmpeg failed to encode {} and {} (status {}): {}",
+                                         files.mp4.string(), files.gif.string(), status,
+                                         file_tail(ffmpeg_log)));
   commit(partial(files.mp4), files.mp4);
-
-  // The GIF from the mp4 with a palette made for it (ffmpeg's palettegen/paletteuse), so the
-  // few colours of the drawing stay clean.
-  const std::string filter = fmt::format(
-      "fps={},scale={}:-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=64[p];[b][p]paletteuse",
-      options.gif_fps, std::min(options.gif_width_px, options.width_px));
-  status = run_program({ffmpeg.string(), "-hide_banner", "-loglevel", "error", "-y", "-i",
-                        files.mp4.string(), "-vf", filter, "-f", "gif",
-                        partial(files.gif).string()},
-                       {}, ffmpeg_log);
-  if (status != 0)
-    throw std::runtime_error(fmt::format("ffmpeg failed to make {} (status {}): {}",
-                                         files.gif.string(), status, file_tail(ffmpeg_log)));
   commit(partial(files.gif), files.gif);
   std::error_code ec;
   std::filesystem::remove(ffmpeg_log, ec);

@@ -1,7 +1,8 @@
 #pragma once
 // The walk as moving and still pictures, drawn from the log with Cairo:
 //   animation.mp4   H.264, frames drawn with draw_scene and piped raw to ffmpeg (Debian ffmpeg)
-//   animation.gif   the same, at a lower frame rate and size, made by ffmpeg from the mp4
+//   animation.gif   the same, at a lower frame rate and size, made by the same ffmpeg from the
+//                   same frames
 //   snapshots.png   the run as a row of poses at even times, labelled A, B, C ... (the paper's
 //                   figure 5)
 // Real time by default: a video second is a simulated second; slowmo K makes it K seconds.
@@ -50,7 +51,11 @@ struct AnimationFiles {
   double video_duration_s = 0.0;
 };
 
-/// Writes DIR/animation.mp4 and DIR/animation.gif. `on_frame(done, total)` after each frame.
+/// ffmpeg's path on PATH; throws MissingToolError naming its Debian package when it is not.
+std::filesystem::path find_ffmpeg();
+
+/// Writes DIR/animation.mp4 and DIR/animation.gif (one ffmpeg process, through .partial names
+/// renamed when both are whole). `on_frame(done, total)` after each frame.
 /// Throws MissingToolError without ffmpeg, std::runtime_error quoting ffmpeg when it fails.
 AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
                                const std::filesystem::path& run_dir,

@@ -1,8 +1,12 @@
 #include "report/report.hpp"
 
+#include <atomic>
+#include <exception>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <system_error>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -43,45 +47,71 @@ ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions
   const Json summary = read_run_summary(dir / "summary.json");
   const Model model = load_run_model(dir, summary);
   const RobotLogReader log(model, read_csv_table(dir / "log.csv"));
-  const std::vector<std::string>& columns = log.log().columns;
+  // Both programs are looked for before either starts, gnuplot first as it always was.
+  find_gnuplot();
+  find_ffmpeg();
 
-  const std::vector<FigureSpec> specs = standard_figures(model, columns);
+  const std::vector<FigureSpec> specs = standard_figures(model, log.log().columns);
   const int frames = animation_frame_count(log.end_time_s() - log.start_time_s(),
                                            options.animation.fps, options.animation.slowmo);
-  // Work in rough seconds of this machine, so the bar moves evenly across the stages.
-  const double figure_work = 0.15, frame_work = 0.006, gif_work = 0.3 + 0.003 * frames;
+  // Work in rough CPU seconds of a 2-core machine, so the bar moves evenly while figures and
+  // frames are drawn side by side; the GIF's palette is used after the last frame.
+  const double figure_work = 0.07, frame_work = 0.006, gif_work = 0.1 + 0.002 * frames;
   const double total = figure_work * static_cast<double>(specs.size()) + frame_work * frames +
                        gif_work + 0.1;
-  auto advance = [&](double done) {
-    if (progress != nullptr) progress->update(done / total);
+  std::atomic<int> figures_done{0}, frames_done{0};
+  std::atomic<bool> gif_done{false};
+  std::mutex advancing;  // the two threads' updates in order: the bar never steps back
+  auto advance = [&] {
+    if (progress == nullptr) return;
+    const std::lock_guard lock(advancing);
+    progress->update((figure_work * figures_done + frame_work * frames_done +
+                      (gif_done ? gif_work : 0.0)) / total);
   };
 
   ReportSummary made;
-  if (progress) progress->set_label("figures  ");
-  made.contents.figures = write_figures(dir, specs, log.log(), [&](int done, int) {
-    advance(figure_work * done);
+  if (progress) progress->set_label("drawing  ");
+  // The figures' gnuplot processes run while this thread draws the frames and ffmpeg encodes
+  // them; the figures' error comes first, as when they were drawn first.
+  std::exception_ptr figures_error, animation_error;
+  std::jthread figures([&] {
+    try {
+      made.contents.figures = write_figures(dir, specs, log.log(), [&](int done, int) {
+        figures_done = done;
+        advance();
+      });
+    } catch (...) {
+      figures_error = std::current_exception();
+    }
   });
-  const double after_figures = figure_work * static_cast<double>(specs.size());
 
-  if (progress) progress->set_label("animation");
   AnimationOptions animation = options.animation;
   if (animation.title.empty()) animation.title = summary.value("scenario", std::string());
-  const AnimationFiles video = write_animation(model, log, dir, animation, [&](int done, int) {
-    advance(after_figures + frame_work * done);
-  });
-  made.contents.mp4 = video.mp4.filename();
-  made.contents.gif = video.gif.filename();
-  made.contents.slowmo = animation.slowmo;
-  made.frames = video.frames;
-  advance(after_figures + frame_work * frames + gif_work);
+  try {
+    const AnimationFiles video = write_animation(model, log, dir, animation, [&](int done, int) {
+      frames_done = done;
+      advance();
+    });
+    made.contents.mp4 = video.mp4.filename();
+    made.contents.gif = video.gif.filename();
+    made.contents.slowmo = animation.slowmo;
+    made.frames = video.frames;
+    gif_done = true;
+    advance();
 
-  if (progress) progress->set_label("snapshots");
-  write_snapshots(model, log, dir / "snapshots.png", options.snapshot_poses);
-  made.contents.snapshots = "snapshots.png";
+    if (progress) progress->set_label("snapshots");
+    write_snapshots(model, log, dir / "snapshots.png", options.snapshot_poses);
+    made.contents.snapshots = "snapshots.png";
+  } catch (...) {
+    animation_error = std::current_exception();
+  }
+  figures.join();
+  if (figures_error) std::rethrow_exception(figures_error);
+  if (animation_error) std::rethrow_exception(animation_error);
 
   made.html = std::filesystem::absolute(dir / "report.html");
   write_file_atomically(made.html, report_html(summary, made.contents));
-  advance(total);
+  if (progress) progress->update(1.0);
   return made;
 }
 
