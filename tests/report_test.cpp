@@ -378,6 +378,37 @@ TEST(Report, MissingProgramsAreNamedWithTheirPackage) {
   EXPECT_NE(o.err.find("--no-report"), std::string::npos) << o.err;
 }
 
+TEST(Report, AnFfmpegWithoutLibzimgMakesTheGifWithSwscale) {
+  const fs::path dir = temp_dir("nozimg");
+  ASSERT_NO_FATAL_FAILURE(simulate_stand(dir, 0.3));
+  const auto ffmpeg = find_on_path("ffmpeg");
+  ASSERT_TRUE(ffmpeg.has_value());
+  // An ffmpeg that knows no zscale filter, as one built without libzimg says.
+  fs::create_directories(dir / "bin");
+  std::ofstream(dir / "bin" / "ffmpeg")
+      << "#!/bin/sh\necho \"$*\" >>'" << (dir / "calls.txt").string() << "'\n"
+      << "case \"$*\" in *zscale*) echo \"No such filter: 'zscale'\" >&2; exit 1;; esac\n"
+      << "exec '" << ffmpeg->string() << "' \"$@\"\n";
+  fs::permissions(dir / "bin" / "ffmpeg", fs::perms::owner_all);
+  const Outcome o = shell("PATH='" + (dir / "bin").string() + "':\"$PATH\" '" +
+                              std::string(BIPEDSIM_EXECUTABLE) + "' report '" + dir.string() +
+                              "' --video-size 240x136 --fps 10",
+                          dir);
+  ASSERT_EQ(o.exit_code, 0) << o.out << o.err;
+  EXPECT_EQ(video_frames(dir / "animation.mp4", dir), animation_frame_count(0.3, 10.0, 1.0));
+  ASSERT_TRUE(starts_with_bytes(dir / "animation.gif", "GIF89a"));
+  EXPECT_GT(video_frames(dir / "animation.gif", dir), 2);
+  EXPECT_FALSE(fs::exists(dir / "animation.ffmpeg.log"));
+  // Asked with zscale first, then again with swscale's lanczos.
+  std::istringstream calls(slurp(dir / "calls.txt"));
+  std::string first, second, more;
+  std::getline(calls, first);
+  std::getline(calls, second);
+  EXPECT_NE(first.find("zscale"), std::string::npos) << first;
+  EXPECT_NE(second.find("scale=240:-2:flags=lanczos"), std::string::npos) << second;
+  EXPECT_FALSE(std::getline(calls, more)) << more;
+}
+
 TEST(Report, PageComparesAWalkWithThePaper) {
   Json summary = {{"scenario", "paper_walk"}, {"completed", true}, {"fell", false}};
   summary["walk"] = {{"steps", 4},

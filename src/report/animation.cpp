@@ -99,6 +99,63 @@ void commit(const std::filesystem::path& from, const std::filesystem::path& to) 
   if (ec) throw std::runtime_error("cannot rename " + from.string() + ": " + ec.message());
 }
 
+// The ffmpeg command that reads raw frames on its standard input and writes both files at once:
+// the MP4 as they come, the GIF at its own rate and width with a palette made for it
+// (palettegen/paletteuse), so the few colours of the drawing stay clean. The GIF's downscale is
+// lanczos in zscale (libzimg, as Debian's ffmpeg has it; `zimg` false: swscale's), on planar RGB.
+std::string encode_command(const std::filesystem::path& ffmpeg, const AnimationOptions& options,
+                           const AnimationFiles& files, const std::filesystem::path& ffmpeg_log,
+                           bool zimg) {
+  const int gif_width_px = std::min(options.gif_width_px, options.width_px);
+  const std::string scale =
+      zimg ? fmt::format("format=gbrp,zscale={}:-2:filter=lanczos", gif_width_px)
+           : fmt::format("scale={}:-2:flags=lanczos", gif_width_px);
+  const std::string filter = fmt::format(
+      "[0:v]split[mp4][g];[g]fps={},{},split[a][b];[a]palettegen=max_colors=64[p];"
+      "[b][p]paletteuse[gif]",
+      options.gif_fps, scale);
+  // Cairo's ARGB32 is a native-endian 32-bit word: bytes B, G, R, A on little-endian machines.
+  const char* pixel_format = std::endian::native == std::endian::little ? "bgra" : "argb";
+  return fmt::format(
+      "{} -hide_banner -loglevel error -y -f rawvideo -pix_fmt {} -s {}x{} -r {} -i - "
+      "-filter_complex {} -map [mp4] -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p "
+      "-movflags +faststart -f mp4 {} -map [gif] -f gif {} >{} 2>&1",
+      shell_quote(ffmpeg.string()), pixel_format, options.width_px, options.height_px,
+      options.fps, shell_quote(filter), shell_quote(partial(files.mp4).string()),
+      shell_quote(partial(files.gif).string()), shell_quote(ffmpeg_log.string()));
+}
+
+// Draws the frames with draw_scene and writes them raw into `pipe`; false when a write fails
+// (ffmpeg died). `on_frame(done, total)` after each.
+bool pipe_frames(std::FILE* pipe, const Model& model, const RobotLogReader& log,
+                 const AnimationOptions& options, int frames,
+                 const std::function<void(int, int)>& on_frame) {
+  const double t0 = log.start_time_s();
+  const View base = fit_view(0.0, options.width_px, options.height_px, model_height_m(model));
+  const CameraPath camera(model, log, options.width_px / base.pixels_per_m);
+  const double force_scale = force_scale_for(model);
+  const std::string speed =
+      options.slowmo == 1.0 ? "real time" : fmt::format("slow motion x{:g}", options.slowmo);
+  Surface frame(options.width_px, options.height_px);
+  DynamicsData data(model);
+  const int stride = cairo_image_surface_get_stride(frame.surface);
+  const auto width = static_cast<std::size_t>(options.width_px);
+  for (int i = 0; i < frames; ++i) {
+    const double t = t0 + i / (options.fps * options.slowmo);
+    View view = base;
+    view.center_x_m = camera.center_x_m(t);
+    draw_scene(frame.cr, model, data, log.pose_at(t), view, options.width_px, options.height_px,
+               force_scale, {fmt::format("t = {:.3f} s", t), options.title + "  " + speed});
+    cairo_surface_flush(frame.surface);
+    const unsigned char* pixels = cairo_image_surface_get_data(frame.surface);
+    for (int row = 0; row < options.height_px; ++row)
+      if (std::fwrite(pixels + static_cast<std::ptrdiff_t>(row) * stride, 4, width, pipe) != width)
+        return false;
+    if (on_frame) on_frame(i + 1, frames);
+  }
+  return true;
+}
+
 }  // namespace
 
 AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
@@ -109,63 +166,27 @@ AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
   const std::filesystem::path ffmpeg = find_ffmpeg();
   AnimationFiles files{run_dir / "animation.mp4", run_dir / "animation.gif", 0, 0.0};
   const std::filesystem::path ffmpeg_log = run_dir / "animation.ffmpeg.log";
-
-  const double t0 = log.start_time_s(), duration = log.end_time_s() - t0;
-  const int frames = animation_frame_count(duration, options.fps, options.slowmo);
-  const double robot_height_m = model_height_m(model);
-  const View base = fit_view(0.0, options.width_px, options.height_px, robot_height_m);
-  const CameraPath camera(model, log, options.width_px / base.pixels_per_m);
-  const double force_scale = force_scale_for(model);
-  const std::string speed =
-      options.slowmo == 1.0 ? "real time" : fmt::format("slow motion x{:g}", options.slowmo);
-
-  // Cairo's ARGB32 is a native-endian 32-bit word: bytes B, G, R, A on little-endian machines.
-  const char* pixel_format = std::endian::native == std::endian::little ? "bgra" : "argb";
-  // One ffmpeg reads the frames once and writes both files: the MP4 as they come, the GIF at
-  // its own rate and width with a palette made for it (palettegen/paletteuse), so the few
-  // colours of the drawing stay clean.
-  const std::string filter = fmt::format(
-      "[0:v]split[mp4][g];[g]fps={},scale={}:-2:flags=lanczos,split[a][b];"
-      "[a]palettegen=max_colors=64[p];[b][p]paletteuse[gif]",
-      options.gif_fps, std::min(options.gif_width_px, options.width_px));
-  const std::string command = fmt::format(
-      "{} -hide_banner -loglevel error -y -f rawvideo -pix_fmt {} -s {}x{} -r {} -i - "
-      "-filter_complex {} -map [mp4] -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p "
-      "-movflags +faststart -f mp4 {} -map [gif] -f gif {} >{} 2>&1",
-      shell_quote(ffmpeg.string()), pixel_format, options.width_px, options.height_px,
-      options.fps, shell_quote(filter), shell_quote(partial(files.mp4).string()),
-      shell_quote(partial(files.gif).string()), shell_quote(ffmpeg_log.string()));
-  bool written = true;
-  int status = 0;
-  {
-    IgnoreSigpipe guard;
-    // "e": no other program started meanwhile (the figures' gnuplot) holds the pipe open, so
-    // ffmpeg sees the end of the frames when this one closes it.
-    std::FILE* pipe = popen(command.c_str(), "we");
-    if (pipe == nullptr) throw std::runtime_error("cannot start ffmpeg: " + command);
-    Surface frame(options.width_px, options.height_px);
-    DynamicsData data(model);
-    const int stride = cairo_image_surface_get_stride(frame.surface);
-    for (int i = 0; i < frames && written; ++i) {
-      const double t = t0 + i / (options.fps * options.slowmo);
-      View view = base;
-      view.center_x_m = camera.center_x_m(t);
-      draw_scene(frame.cr, model, data, log.pose_at(t), view, options.width_px, options.height_px,
-                 force_scale, {fmt::format("t = {:.3f} s", t), options.title + "  " + speed});
-      cairo_surface_flush(frame.surface);
-      const unsigned char* pixels = cairo_image_surface_get_data(frame.surface);
-      for (int row = 0; row < options.height_px && written; ++row)
-        written = std::fwrite(pixels + static_cast<std::ptrdiff_t>(row) * stride, 4,
-                              static_cast<std::size_t>(options.width_px),
-                              pipe) == static_cast<std::size_t>(options.width_px);
-      if (on_frame) on_frame(i + 1, frames);
+  const int frames =
+      animation_frame_count(log.end_time_s() - log.start_time_s(), options.fps, options.slowmo);
+  for (const bool zimg : {true, false}) {
+    const std::string command = encode_command(ffmpeg, options, files, ffmpeg_log, zimg);
+    bool written = false;
+    int status = 0;
+    {
+      IgnoreSigpipe guard;
+      // "e": no other program started meanwhile (the figures' gnuplot) holds the pipe open, so
+      // ffmpeg sees the end of the frames when this one closes it.
+      std::FILE* pipe = popen(command.c_str(), "we");
+      if (pipe == nullptr) throw std::runtime_error("cannot start ffmpeg: " + command);
+      written = pipe_frames(pipe, model, log, options, frames, on_frame);
+      status = pclose(pipe);
     }
-    status = pclose(pipe);
-  }
-  if (!written || status != 0)
+    if (written && status == 0) break;
+    const std::string said = file_tail(ffmpeg_log);
+    if (zimg && said.find("zscale") != std::string::npos) continue;  // an ffmpeg without libzimg
     throw std::runtime_error(fmt::format("ffmpeg failed to encode {} and {} (status {}): {}",
-                                         files.mp4.string(), files.gif.string(), status,
-                                         file_tail(ffmpeg_log)));
+                                         files.mp4.string(), files.gif.string(), status, said));
+  }
   commit(partial(files.mp4), files.mp4);
   commit(partial(files.gif), files.gif);
   std::error_code ec;
