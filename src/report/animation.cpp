@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <fcntl.h>
+
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
@@ -139,7 +141,10 @@ bool pipe_frames(std::FILE* pipe, const Model& model, const RobotLogReader& log,
   Surface frame(options.width_px, options.height_px);
   DynamicsData data(model);
   const int stride = cairo_image_surface_get_stride(frame.surface);
-  const auto width = static_cast<std::size_t>(options.width_px);
+  // Rows without padding (the usual case) go down the pipe as one write a frame.
+  const bool packed = stride == 4 * options.width_px;
+  const int rows_a_write = packed ? options.height_px : 1;
+  const auto pixels_a_write = static_cast<std::size_t>(options.width_px * rows_a_write);
   for (int i = 0; i < frames; ++i) {
     const double t = t0 + i / (options.fps * options.slowmo);
     View view = base;
@@ -148,8 +153,9 @@ bool pipe_frames(std::FILE* pipe, const Model& model, const RobotLogReader& log,
                force_scale, {fmt::format("t = {:.3f} s", t), options.title + "  " + speed});
     cairo_surface_flush(frame.surface);
     const unsigned char* pixels = cairo_image_surface_get_data(frame.surface);
-    for (int row = 0; row < options.height_px; ++row)
-      if (std::fwrite(pixels + static_cast<std::ptrdiff_t>(row) * stride, 4, width, pipe) != width)
+    for (int row = 0; row < options.height_px; row += rows_a_write)
+      if (std::fwrite(pixels + static_cast<std::ptrdiff_t>(row) * stride, 4, pixels_a_write, pipe) !=
+          pixels_a_write)
         return false;
     if (on_frame) on_frame(i + 1, frames);
   }
@@ -178,6 +184,9 @@ AnimationFiles write_animation(const Model& model, const RobotLogReader& log,
       // ffmpeg sees the end of the frames when this one closes it.
       std::FILE* pipe = popen(command.c_str(), "we");
       if (pipe == nullptr) throw std::runtime_error("cannot start ffmpeg: " + command);
+      // A frame's worth of pipe (Linux allows 1 MiB to anyone): fewer hand-overs between us
+      // and ffmpeg. Only a hint: a smaller pipe works too.
+      fcntl(fileno(pipe), F_SETPIPE_SZ, 1 << 20);
       written = pipe_frames(pipe, model, log, options, frames, on_frame);
       status = pclose(pipe);
     }
