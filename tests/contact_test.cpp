@@ -113,6 +113,49 @@ TEST(GroundDrop, TheWorkCountsSayWhatTheStepsWereFor) {
   EXPECT_GE(c.factorisations, c.linearisations);
 }
 
+TEST(GroundDrop, TheStepSinkSeesBetweenTheSamplesAndChangesNothing) {
+  // The 35 kg block dropped 10 cm, logged at 10 Hz: the samples miss most of the landing, the
+  // steps handed to the step sink (in time order) see it; the run's end state is the same bits
+  // with and without the sink (CVODE then steps one internal step at a time: the same steps).
+  for (IntegratorKind kind : {IntegratorKind::rosenbrock2, IntegratorKind::cvode}) {
+    SCOPED_TRACE(to_string(kind));
+    RobotSetup setup;
+    setup.model = block_model();
+    SimOptions o = options(kind, 1.0, 1e-3, 10.0);
+    if (kind == IntegratorKind::rosenbrock2) o.error_control = {1e-3, 1e-5};
+    auto run = [&](bool with_steps, double& min_z_samples, double& min_z_steps, int& steps) {
+      RobotSystem system(setup);
+      VecX q = VecX::Zero(3), qd = VecX::Zero(3);
+      q[1] = kDrop;
+      SimState state = system.initial_state(0.0, q, qd);
+      double last_t = -1.0;
+      const LogSink on_step = [&](const SimState& s) {
+        EXPECT_GE(s.time_s, last_t);
+        last_t = s.time_s;
+        min_z_steps = std::min(min_z_steps, s.q[1]);
+        ++steps;
+      };
+      const SimResult r = simulate(
+          system, state, o, [&](const SimState& s) { min_z_samples = std::min(min_z_samples, s.q[1]); },
+          {}, nullptr, with_steps ? on_step : LogSink{});
+      EXPECT_TRUE(r.completed) << r.message;
+      return state;
+    };
+    double samples_a = 1.0, steps_a = 1.0, samples_b = 1.0, steps_b = 1.0;
+    int handed_a = 0, handed_b = 0;
+    const SimState with = run(true, samples_a, steps_a, handed_a);
+    const SimState without = run(false, samples_b, steps_b, handed_b);
+    std::printf("lowest: samples %.3e m, steps %.3e m, %d steps handed\n", samples_a, steps_a, handed_a);
+    EXPECT_TRUE(same_state(with, without));
+    EXPECT_EQ(samples_a, samples_b);
+    EXPECT_GT(handed_a, 100);
+    // The landing sinks the block 1.44 mm (the paper's ground rig, `bipedsim tune ground`,
+    // which CVODE at rtol 1e-9 gives to 3 digits); the 10 Hz samples see 0.07 mm of it.
+    EXPECT_NEAR(steps_a, -1.44e-3, 0.02e-3);
+    EXPECT_GT(samples_a, -2e-4);
+  }
+}
+
 TEST(GroundContact, LiftoffWaitsForTheHysteresisBand) {
   // A point touches down when its height crosses 0 downward but lifts off only once it is
   // kLiftoffHeight_m (0.1 µm) above the ground: a toe resting within round-off of the ground

@@ -756,14 +756,15 @@ TEST(RunnerModules, PaperStandWritesEveryColumnAndField) {
     EXPECT_LE(joint.at("torque_min_Nm").get<double>(), joint.at("torque_max_Nm").get<double>());
     EXPECT_GE(joint.at("tracking_max_rad").get<double>(), joint.at("tracking_rms_rad").get<double>());
   }
-  // The summary's figures are the log's.
+  // The summary's tracking is the log's; its torque peak is over every step, the samples among
+  // them, so at least the log's (the drop's landing, between two samples, is far above it).
   double peak = 0.0, max_error = 0.0;
   for (const auto& row : log.rows) {
     peak = std::max(peak, std::abs(row[log.column("ankle_r_torque_Nm")]));
     max_error = std::max(max_error, std::abs(row[log.column("ankle_r_desired_rad")] -
                                              row[log.column("ankle_r")]));
   }
-  EXPECT_EQ(j.at("joints").at("ankle_r").at("torque_peak_abs_Nm").get<double>(), peak);
+  EXPECT_GE(j.at("joints").at("ankle_r").at("torque_peak_abs_Nm").get<double>(), peak);
   EXPECT_EQ(j.at("joints").at("ankle_r").at("tracking_max_rad").get<double>(), max_error);
   ASSERT_TRUE(j.at("feet").is_object());
   EXPECT_EQ(j.at("feet").size(), 2u);

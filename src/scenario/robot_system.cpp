@@ -99,6 +99,11 @@ void RobotSystem::servo_torques(double t, const SimState& state, std::span<doubl
   }
 }
 
+void RobotSystem::servo_torques_Nm(double t, const SimState& state, std::span<double> out) {
+  if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
+  for (size_t s = 0; s < setup_.servos.size(); ++s) out[s] = servo_command(s, state).pid.output;
+}
+
 void RobotSystem::derivatives(double t, const SimState& state, VecX& qdd, VecX& zdot) {
   const Model& model = *setup_.model;
   std::span<double> zd(zdot.data(), static_cast<size_t>(zdot.size()));

@@ -92,6 +92,9 @@ class RobotSystem final : public System {
 
   /// Everything at one instant (forces, torques, desired angles, centre of mass and pressure).
   void evaluate(double t, const SimState& state, RobotOutputs& out);
+  /// Each servo's torque in this state (out has one entry a servo); allocation-free, for
+  /// every step of a run.
+  void servo_torques_Nm(double t, const SimState& state, std::span<double> out);
   RobotOutputs make_outputs() const;
 
   const RobotSetup& setup() const { return setup_; }

@@ -210,6 +210,9 @@ class RunStatistics {
   void on_sample(const SimState& s, const RobotOutputs& out);
   /// At every guard event (touchdowns and liftoffs of contact points).
   void on_event(const GuardEvent& e, const SimState& s);
+  /// At every step's end, each servo's torque there: the raw peaks see what falls between
+  /// the samples (a touchdown's transient is some 30 µs long).
+  void on_step(std::span<const double> torque_Nm);
   /// The figures of the whole run: rows, rms tracking, the walk's figures, the energy drift.
   void finish();
 
@@ -345,6 +348,15 @@ void RunStatistics::on_sample(const SimState& s, const RobotOutputs& out) {
   sample_fall(s);
   if (walk_) walk_->on_sample(s, out);
   sample_energy(out);
+}
+
+void RunStatistics::on_step(std::span<const double> torque_Nm) {
+  for (std::size_t i = 0; i < torque_Nm.size(); ++i) {
+    JointStats& j = run_.joints[i];
+    j.torque_min_Nm = std::min(j.torque_min_Nm, torque_Nm[i]);
+    j.torque_max_Nm = std::max(j.torque_max_Nm, torque_Nm[i]);
+    j.torque_peak_abs_Nm = std::max(j.torque_peak_abs_Nm, std::abs(torque_Nm[i]));
+  }
 }
 
 void RunStatistics::on_event(const GuardEvent& e, const SimState& s) {
@@ -492,8 +504,13 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
     statistics.on_sample(s, out);
   };
   auto on_event = [&](const GuardEvent& e, const SimState& s) { statistics.on_event(e, s); };
+  std::vector<double> step_torques_Nm(scenario.setup.servos.size());
+  auto on_step = [&](const SimState& s) {
+    system.servo_torques_Nm(s.time_s, s, step_torques_Nm);
+    statistics.on_step(step_torques_Nm);
+  };
 
-  run.sim = simulate(system, state, scenario.options, sink, on_event, interrupt);
+  run.sim = simulate(system, state, scenario.options, sink, on_event, interrupt, on_step);
   statistics.finish();
   if (csv) csv->commit();
   if (files.summary) write_json_file(run.summary_path, summary_json(scenario, run, overrides));

@@ -32,7 +32,8 @@ namespace bipedsim {
 /// touches down again; a liftoff that stays below is "chatter" (docs/paper_biped.md).
 inline constexpr double kBounceHeight_m = 1e-3;
 
-/// Per servo joint, over the logged samples.
+/// Per servo joint: the torque's extremes over every step the integration kept (a touchdown's
+/// transient of some 30 µs falls between the samples), the tracking over the logged samples.
 struct JointStats {
   std::string joint;
   double torque_min_Nm = 0.0, torque_max_Nm = 0.0, torque_peak_abs_Nm = 0.0;

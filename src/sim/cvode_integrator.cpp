@@ -188,12 +188,23 @@ void CvodeIntegrator::reset(const SimState& state) {
   impl_->set_directions(state);
 }
 
-CvodeIntegrator::Advance CvodeIntegrator::advance(SimState& state, double t_stop) {
+CvodeIntegrator::Advance CvodeIntegrator::advance(SimState& state, double t_stop,
+                                                  const std::function<void(const SimState&)>& on_step) {
   Advance result;
   crossed_.clear();
   CVodeSetStopTime(impl_->mem, t_stop);
   realtype t_reached = state.time_s;
-  const int flag = CVode(impl_->mem, t_stop, impl_->y, &t_reached, CV_NORMAL);
+  int flag = 0;
+  if (!on_step) {
+    flag = CVode(impl_->mem, t_stop, impl_->y, &t_reached, CV_NORMAL);
+  } else {
+    do {
+      flag = CVode(impl_->mem, t_stop, impl_->y, &t_reached, CV_ONE_STEP);
+      if (flag < 0) break;
+      impl_->unpack(t_reached, impl_->y);  // work's mode is the state's (set at each reset)
+      on_step(impl_->work);
+    } while (flag == CV_SUCCESS && t_reached < t_stop);
+  }
   impl_->unpack(t_reached, impl_->y);
   state.time_s = flag == CV_TSTOP_RETURN || flag == CV_SUCCESS ? t_stop : t_reached;
   state.q = impl_->work.q;

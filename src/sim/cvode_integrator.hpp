@@ -5,6 +5,7 @@
 // is smooth; at each change the run loop calls reset(), which restarts CVODE from that state.
 // The Newton matrix's Jacobian is the system's analytic one (System::stiff_jacobian):
 //   J = [[0, I, 0], [M⁻¹ ∂τ/∂q, M⁻¹ ∂τ/∂qd, M⁻¹ ∂τ/∂z], [∂ż/∂q, ∂ż/∂qd, 0]].
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,8 +41,11 @@ class CvodeIntegrator {
     std::string error;           ///< CVODE's failure, when !ok
   };
   /// Integrates from the current time toward t_stop (never past it); `state` receives the state
-  /// where it stopped: at t_stop, or at the first guard crossing before it.
-  Advance advance(SimState& state, double t_stop);
+  /// where it stopped: at t_stop, or at the first guard crossing before it. With `on_step`,
+  /// CVODE steps one internal step at a time and hands each step's end state to it (the same
+  /// steps as without: t_stop is CVODE's stop time either way).
+  Advance advance(SimState& state, double t_stop,
+                  const std::function<void(const SimState&)>& on_step = {});
   /// The guards that crossed at the last advance() that stopped on one.
   const std::vector<int>& crossed_guards() const { return crossed_; }
   /// Restarts from `state` after a discrete change (its mode and z may differ).

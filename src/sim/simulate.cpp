@@ -258,8 +258,8 @@ class Sampler {
 class FixedStepper {
  public:
   FixedStepper(System& system, const SimOptions& options, EventKeeper& keeper,
-               const SimState& like, Sampler& sampler)
-      : system_(system), options_(options), keeper_(keeper), sampler_(sampler),
+               const SimState& like, Sampler& sampler, const LogSink& steps)
+      : system_(system), options_(options), keeper_(keeper), sampler_(sampler), steps_(steps),
         integrator_(options.integrator, system.nq(), system.nz()),
         start_(like), trial_(like), curve_(like), g0_(keeper.guards()),
         located_(keeper.guards(), 0) {}
@@ -297,6 +297,7 @@ class FixedStepper {
         if (keeper_.guards() > 0 && locate(state, taken, guard, direction, tau)) {
           // state now holds the step from start_ to tau, just past the crossing.
           sampler_.piece(system_, integrator_, start_, state, tau, false);
+          if (steps_) steps_(state);
           keeper_.apply(guard, direction, state);
           if (++events > options_.max_events_per_step)
             return fmt::format("more than {} contact events within one step at t = {:.9g} s "
@@ -306,6 +307,7 @@ class FixedStepper {
         }
         sampler_.piece(system_, integrator_, start_, state, taken,
                        taken == h && t_stop == t_event);
+        if (steps_) steps_(state);
         if (taken < h) continue;  // a substep: go on toward t_stop
       } else {
         state.time_s = t_stop;
@@ -469,6 +471,7 @@ class FixedStepper {
   const SimOptions& options_;
   EventKeeper& keeper_;
   Sampler& sampler_;
+  const LogSink& steps_;
   FixedStepIntegrator integrator_;
   SimState start_, trial_, curve_;  // curve_: a point of the Hermite curve (its q only)
   std::vector<double> g0_;
@@ -500,9 +503,10 @@ void check_initial_state(const System& system, const SimState& state) {
 class Run {
  public:
   Run(System& system, SimState& state, const SimOptions& options, const LogSink& sink,
-      const EventSink& events, const std::atomic<bool>* interrupt, SimResult& result)
+      const EventSink& events, const std::atomic<bool>* interrupt, const LogSink& steps,
+      SimResult& result)
       : system_(system), state_(state), options_(options), plan_(result.plan), sink_(sink),
-        interrupt_(interrupt), result_(result), keeper_(system, result, events),
+        steps_(steps), interrupt_(interrupt), result_(result), keeper_(system, result, events),
         t0_(state.time_s), last_good_(state), last_sample_(state) {
     last_sample_.time_s = -std::numeric_limits<double>::infinity();
   }
@@ -545,6 +549,7 @@ class Run {
   const SimOptions& options_;
   const StepPlan& plan_;
   const LogSink& sink_;
+  const LogSink& steps_;
   const std::atomic<bool>* interrupt_;
   SimResult& result_;
   EventKeeper keeper_;
@@ -573,7 +578,7 @@ std::string Run::cvode_interval(CvodeIntegrator& cvode, double t_sample, double&
     // An event a round-off before the sample happens at the sample (same reason).
     const double t_stop =
         std::abs(t_event - t_sample) <= kEventSnap_s ? t_sample : std::min(t_sample, t_event);
-    const auto advance = cvode.advance(state, t_stop);
+    const auto advance = cvode.advance(state, t_stop, steps_);
     if (!advance.ok) return advance.error;
     if (std::string what = describe_non_finite(system_, state); !what.empty()) return what;
     bool changed = false;
@@ -628,7 +633,7 @@ bool Run::run_cvode() {
 // looked at after each step that handed over a sample.
 bool Run::run_fixed_step() {
   Sampler sampler(t0_, 1.0 / plan_.output_rate_hz, [this](const SimState& s) { emit(s); }, state_);
-  FixedStepper stepper(system_, options_, keeper_, state_, sampler);
+  FixedStepper stepper(system_, options_, keeper_, state_, sampler, steps_);
   // Counted however the loop ends.
   struct CountWork {
     const FixedStepper& stepper;
@@ -675,12 +680,12 @@ bool Run::run_fixed_step() {
 
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
                    const LogSink& sink, const EventSink& events,
-                   const std::atomic<bool>* interrupt) {
+                   const std::atomic<bool>* interrupt, const LogSink& steps) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimResult result;
   result.plan = plan_steps(options);
   check_initial_state(system, state);
-  Run run(system, state, options, sink, events, interrupt, result);
+  Run run(system, state, options, sink, events, interrupt, steps, result);
   run.emit(state);
   const bool whole = options.integrator == IntegratorKind::cvode ? run.run_cvode()
                                                                  : run.run_fixed_step();

@@ -106,13 +106,16 @@ struct GuardEvent {
 using EventSink = std::function<void(const GuardEvent&, const SimState&)>;
 
 /// Integrates `system` from `state` (its time_s is the start time) for options.duration_s, in
-/// place. Returns when done or when q, qd or z holds a NaN or infinity: then the message names
+/// place. `steps`, when given, receives the state at the end of every step the integration
+/// keeps (fixed step: each grid step's pieces and substeps, a located crossing just before its
+/// event is applied; CVODE: each internal step), in time order: what happens between the
+/// output samples, such as an impact's peak force, is seen there. Returns when done or when q, qd or z holds a NaN or infinity: then the message names
 /// the first bad coordinate and the time, and `state` is the last finite state. When
 /// `interrupt` is given and becomes true (a signal handler sets it), the run stops after the
 /// step that hands over the next output sample, handing over that step's end state too (if it
 /// was not a sample): the log is whole up to where the state stands.
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
                    const LogSink& sink, const EventSink& events = {},
-                   const std::atomic<bool>* interrupt = nullptr);
+                   const std::atomic<bool>* interrupt = nullptr, const LogSink& steps = {});
 
 }  // namespace bipedsim

@@ -74,9 +74,10 @@ def test_the_summary_holds_the_run_figures(short_stand):
     assert s["fell"] is False
     ankle = s["joints"]["ankle_r"]
     torque = short_stand.log["ankle_r_torque_Nm"]
-    # The summary's figures are of the logged samples: the log's extremes exactly.
-    assert ankle["torque_peak_abs_Nm"] == np.abs(torque).max()
-    assert ankle["torque_min_Nm"] == torque.min()
+    # The torque's extremes are over every step, the logged samples among them: at least the
+    # log's (the drop's landing falls between two samples).
+    assert ankle["torque_peak_abs_Nm"] >= np.abs(torque).max()
+    assert ankle["torque_min_Nm"] <= torque.min()
     # Both feet land: every sole point touches down at least once.
     assert all(c["touchdowns"] >= 1 for c in s["contacts"].values())
 
