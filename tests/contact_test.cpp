@@ -225,22 +225,35 @@ TEST(Friction, CoulombLimitLetsItSlide) {
   EXPECT_GT(run.final_x, 0.5 * a_min * 2.5 * 2.5 * 0.95);
 }
 
+// The block of block_model() on its own ground contact, sunk 1 mm (in contact), at rest, its
+// kinematics made: for checks of the contact's laws at one state.
+struct SunkBlock {
+  std::shared_ptr<const Model> model;
+  GroundContact contact;
+  SimState state;
+  DynamicsData data;
+  explicit SunkBlock(const ContactSettings& settings)
+      : model(block_model()),
+        contact(make_contact_layout(*model), settings, 0, 0),
+        state(3, contact.state_layout().z_size(), contact.state_layout().mode_size()),
+        data(*model) {
+    contact.init_state(state);
+    state.q[1] = -1e-3;
+    forward_kinematics(*model, state.q, state.qd, data);
+    contact.settle_initial_contacts(data, state);
+  }
+};
+
 TEST(Friction, OneFrictionForceForTheForcesTheJacobianAndTheRelatching) {
   // A block sunk 1 mm (in contact) and 5 cm from its anchor, mu = 0.2: the friction PID asks for
   // 4000 N, far beyond mu Fz, so the foot slips: the forces apply the limit and stop the
   // integral, the Jacobian leaves the friction out, and the relatching moves the anchor so that
   // the PID asks for exactly the limit.
-  auto model = block_model();
   ContactSettings settings;
   settings.coulomb_mu = 0.2;
-  GroundContact contact(make_contact_layout(*model), settings, 0, 0);
+  SunkBlock block(settings);
+  auto& [model, contact, state, data] = block;
   const ContactStateLayout& cs = contact.state_layout();
-  SimState state(3, cs.z_size(), cs.mode_size());
-  contact.init_state(state);
-  state.q[1] = -1e-3;
-  DynamicsData data(*model);
-  forward_kinematics(*model, state.q, state.qd, data);
-  contact.settle_initial_contacts(data, state);
   ASSERT_TRUE(contact.foot_in_contact(state, 0));
   state.z[cs.anchor(0)] = 0.05;
 
@@ -275,18 +288,12 @@ TEST(GroundContact, TheSmoothBranchMarksHeldPointsAndSlippingFeet) {
   // branch (bit 0 clear, and bit 1 clear while its friction holds); rising at 1 m/s the PID pulls
   // (-Kd · 1 m/s + Kp · 1 mm < 0), the force is held at zero: bit 0. Far from its anchor with
   // mu = 0.2 the foot slips: bit 1. The bits start at the offset asked for.
-  auto model = block_model();
   ContactSettings settings;
   settings.mode = GroundMode::no_pull;
   settings.coulomb_mu = 0.2;
-  GroundContact contact(make_contact_layout(*model), settings, 0, 0);
+  SunkBlock block(settings);
+  auto& [model, contact, state, data] = block;
   const ContactStateLayout& cs = contact.state_layout();
-  SimState state(3, cs.z_size(), cs.mode_size());
-  contact.init_state(state);
-  state.q[1] = -1e-3;
-  DynamicsData data(*model);
-  forward_kinematics(*model, state.q, state.qd, data);
-  contact.settle_initial_contacts(data, state);
   ASSERT_TRUE(contact.foot_in_contact(state, 0));
   EXPECT_EQ(contact.smooth_branch(data, state, 0), 0u);
   state.qd[1] = 1.0;
