@@ -99,6 +99,43 @@ TEST(Cli, DynamicsBadVectorExits2) {
   EXPECT_NE(nan.err.find("finite"), std::string::npos) << nan.err;
 }
 
+TEST(Cli, TyposGetTheNameTheyWereMeantToBeAndTheUsage) {
+  // issue 22's cases: an unknown command or option names the closest known one (edit distance),
+  // `--set key value` says how to write it; each with the command's usage line, exit 2.
+  std::string walk = "'";  // appended, not concatenated: GCC 12's -Wrestrict misfires on that at -O3
+  walk += (kRoot / "examples" / "scenarios" / "paper_walk.yaml").string();
+  walk += "'";
+  struct Case {
+    std::string args, says, usage;
+  };
+  const std::vector<Case> cases = {
+      {"rn " + walk, "unknown command 'rn' for 'bipedsim'; did you mean 'run'?",
+       "Usage: bipedsim [OPTIONS] SUBCOMMAND"},
+      {"tune sevro", "unknown command 'sevro' for 'bipedsim tune'; did you mean 'servo'?",
+       "Usage: bipedsim tune [OPTIONS] SUBCOMMAND"},
+      {"tune servo --kP 300",
+       "unknown option '--kP' for 'bipedsim tune servo'; did you mean '--kp'?",
+       "Usage: bipedsim tune servo [OPTIONS]"},
+      {"run " + walk + " --set duration_s 1", "'--set duration_s 1': write --set duration_s=1",
+       "Usage: bipedsim run [OPTIONS] scenario"},
+      {"run " + walk + " --no-reprot",
+       "unknown option '--no-reprot' for 'bipedsim run'; did you mean '--no-report'?",
+       "Usage: bipedsim run [OPTIONS] scenario"},
+      {"frobnicate", "unknown command 'frobnicate' for 'bipedsim' (its commands: run, dynamics,",
+       "Usage: bipedsim"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Outcome o = run("typo", c.args);
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_NE(o.err.find("error: " + c.says), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find(c.usage), std::string::npos) << o.err;
+  }
+  // What is right still runs: the same options spelled correctly are accepted.
+  const Outcome fine = run("typo_fine", "tune servo --kp 300 --duration 2");
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
+  EXPECT_EQ(fine.err.find("did you mean"), std::string::npos) << fine.err;
+}
+
 TEST(Cli, ExportMjcfWritesXml) {
   const Outcome o = run("mjcf_stdout", "export mjcf '" + kBiped + "'");
   ASSERT_EQ(o.exit_code, 0) << o.err;

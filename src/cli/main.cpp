@@ -19,6 +19,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/command_line_help.hpp"
 #include "cli/gait_commands.hpp"
 #include "cli/interrupt.hpp"
 #include "cli/optimize_commands.hpp"
@@ -398,6 +399,13 @@ int main_impl(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() != 0) {
+      const std::string plain = explain_command_line(app, argc, argv);
+      if (!plain.empty()) {
+        std::fprintf(stderr, "error: %s\n", plain.c_str());
+        return kExitBadInput;
+      }
+    }
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }

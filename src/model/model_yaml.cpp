@@ -13,11 +13,13 @@
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "core/closest_name.hpp"
 #include "core/input_file.hpp"
 #include "model/model.hpp"
 
@@ -31,22 +33,6 @@ std::string join(std::initializer_list<std::string_view> items) {
     text += item;
   }
   return text;
-}
-
-// Levenshtein distance, to suggest the key a typo was meant to be.
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 // How a node reads in a message: "'abc'", "a list", "a map", "nothing".
@@ -111,19 +97,8 @@ class MapReader {
       const std::string& key = entry.key.Scalar();
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string message = context_ + "unknown key '" + key + "' (expected one of: " + join(allowed) + ")";
-      // Suggest a close match: a small typo, or the key without its unit ("mass" -> "mass_kg").
-      std::string_view best;
-      std::size_t best_distance = 0;
-      for (const auto candidate : allowed) {
-        const std::size_t distance = edit_distance(key, candidate);
-        const bool unit_left_off = candidate.size() > key.size() &&
-                                   candidate.substr(0, key.size() + 1) == key + "_";
-        const bool close = distance <= 3 && 2 * distance < candidate.size();
-        if ((close || unit_left_off) && (best.empty() || distance < best_distance)) {
-          best_distance = distance;
-          best = candidate;
-        }
-      }
+      const std::string_view best =
+          closest_name(key, std::span<const std::string_view>(allowed.begin(), allowed.size()));
       if (!best.empty()) message += "; did you mean '" + std::string(best) + "'?";
       reader_.fail(entry.key, message);
     }
