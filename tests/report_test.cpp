@@ -333,6 +333,43 @@ TEST(Report, PicturesFollowTheLog) {
   EXPECT_EQ(slurp(dir / "figures" / "com_cop.svg"), com_before) << "a plot changed without its data";
 }
 
+TEST(Report, PlotZoomsIntoARangeAtFullResolution) {
+  // --from/--to keep the log's rows in [from, to] (the decimation then works on those alone, so
+  // a zoom into a long log keeps its samples; here the 0.2 s stand's 26 rows in 0.05-0.1 s are
+  // all kept), and set the x axis; --ylim sets the y axis. Ranges that are empty or hold no row
+  // are refused, exit 2.
+  const fs::path dir = temp_dir("plot_range");
+  ASSERT_NO_FATAL_FAILURE(simulate_stand(dir, 0.2));
+  const std::string log = (dir / "log.csv").string();
+  const std::string out = (dir / "zoom.svg").string();
+  Outcome o = bipedsim("plot '" + log + "' ankle_r_torque_Nm --from 0.05 --to 0.1 --ylim -10,20 -o '" +
+                           out + "'",
+                       dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const CsvTable full = read_csv_table(dir / "log.csv");
+  const CsvTable zoom = read_csv_table(dir / "zoom.csv");
+  std::size_t within = 0;
+  for (double t : full.column("time_s")) within += t >= 0.05 && t <= 0.1 ? 1 : 0;
+  EXPECT_EQ(zoom.rows(), within);
+  EXPECT_GE(within, 20u);
+  for (double t : zoom.column("time_s")) {
+    EXPECT_GE(t, 0.05);
+    EXPECT_LE(t, 0.1);
+  }
+  const std::string script = slurp(dir / "zoom.gp");
+  EXPECT_NE(script.find("set xrange [0.05:0.1]"), std::string::npos) << script;
+  EXPECT_NE(script.find("set yrange [-10:20]"), std::string::npos) << script;
+  EXPECT_EQ(xml_problem(slurp(dir / "zoom.svg")), "");
+  o = bipedsim("plot '" + log + "' ankle_r_torque_Nm --to 0.1 -o '" + out + "'", dir);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(slurp(dir / "zoom.gp").find("set xrange [*:0.1]"), std::string::npos);
+  for (const char* bad : {"--from 0.1 --to 0.05", "--ylim 5", "--ylim 20,-10", "--from 7"}) {
+    o = bipedsim("plot '" + log + "' ankle_r_torque_Nm " + bad + " -o '" + out + "'", dir);
+    EXPECT_EQ(o.exit_code, 2) << bad;
+    EXPECT_NE(o.err.find("error:"), std::string::npos) << bad << ": " << o.err;
+  }
+}
+
 TEST(Report, PlotCommandDrawsNamedColumnsAsSvgOrPng) {
   const fs::path dir = temp_dir("plot");
   ASSERT_NO_FATAL_FAILURE(simulate_stand(dir, 0.2));

@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "core/number_pair.hpp"
+
 namespace bipedsim {
 namespace {
 
@@ -333,21 +335,7 @@ ResponseColumns read_response_csv(const std::filesystem::path& path,
 }
 
 std::pair<double, double> parse_rise_limits(const std::string& text, const std::string& where) {
-  const std::size_t comma = text.find(',');
-  auto number = [&](std::string item) {
-    item = std::string(trim(item));
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size() || errno == ERANGE || !std::isfinite(v))
-      throw InputError(SourceLocation{where, 0, 0},
-                       fmt::format("'{}' is not a number; expected LOW,HIGH such as 0.1,0.9", item));
-    return v;
-  };
-  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
-    throw InputError(SourceLocation{where, 0, 0},
-                     fmt::format("'{}': expected two numbers LOW,HIGH such as 0.1,0.9", text));
-  const double low = number(text.substr(0, comma)), high = number(text.substr(comma + 1));
+  const auto [low, high] = parse_number_pair(text, where, "0.1,0.9");
   if (!(low >= 0.0 && low < high && high <= 1.0))
     throw InputError(SourceLocation{where, 0, 0},
                      fmt::format("{},{}: expected fractions 0 <= LOW < HIGH <= 1", low, high));

@@ -2,12 +2,14 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "core/number_pair.hpp"
 #include "io/external_tool.hpp"
 #include "report/figures.hpp"
 
@@ -97,6 +99,8 @@ void register_report_commands(CLI::App& app,
     std::vector<std::string> columns;
     std::string output = "plot.png";
     std::string x = "time_s";
+    std::optional<double> from, to;
+    std::string ylim;
   };
   auto plot_args = std::make_shared<PlotArgs>();
   auto* plot = app.add_subcommand("plot", "Plot columns of a log (CSV) with gnuplot");
@@ -112,9 +116,18 @@ void register_report_commands(CLI::App& app,
       ->type_name("FILE");
   plot->add_option("--x", plot_args->x, "Column for the x axis (default time_s)")
       ->type_name("COLUMN");
+  plot->add_option("--from", plot_args->from,
+                   "Draw the rows from this x on (s for time), at full resolution")
+      ->type_name("X");
+  plot->add_option("--to", plot_args->to, "... up to this x")->type_name("X");
+  plot->add_option("--ylim", plot_args->ylim, "The y axis from LOW to HIGH, e.g. -50,100")
+      ->type_name("LOW,HIGH");
   plot->callback([plot_args, set_action] {
     set_action([plot_args] {
-      plot_log_columns(plot_args->log, plot_args->columns, plot_args->output, plot_args->x);
+      PlotRange range{plot_args->from, plot_args->to, std::nullopt};
+      if (!plot_args->ylim.empty())
+        range.y_limits = parse_number_pair(plot_args->ylim, "--ylim", "-50,100");
+      plot_log_columns(plot_args->log, plot_args->columns, plot_args->output, plot_args->x, range);
       fmt::print("{}\n", plot_args->output);
       return 0;
     });

@@ -1,6 +1,8 @@
 #include "report/figures.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <cmath>
 #include <exception>
 #include <mutex>
 #include <numeric>
@@ -167,6 +169,12 @@ std::string figure_script(const FigureSpec& figure, const std::vector<std::strin
   gp += "reset\nset encoding utf8\nset datafile separator ','\n";
   gp += "set grid\nset key top right box opaque\nset lmargin 12\n";
   gp += "set xlabel " + gnuplot_quote(figure.x_label) + "\n";
+  // An end that is not finite is left to gnuplot's autoscale ("*").
+  auto end = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string("*"); };
+  if (figure.x_range)
+    gp += fmt::format("set xrange [{}:{}]\n", end(figure.x_range->first), end(figure.x_range->second));
+  if (figure.y_range)
+    gp += fmt::format("set yrange [{}:{}]\n", end(figure.y_range->first), end(figure.y_range->second));
   const int height = 60 + kPanelHeight_px * panels;
   for (const std::string& format : formats) {
     if (format == "png")
@@ -242,8 +250,42 @@ std::vector<FigureFiles> write_figures(const std::filesystem::path& run_dir,
   return files;
 }
 
+namespace {
+
+// Throws InputError unless [low, high] is a range: finite ends, low < high.
+void check_range(double low, double high, const char* what) {
+  if (!std::isfinite(low) || !std::isfinite(high) || !(low < high))
+    throw InputError(fmt::format("{} {:g} to {:g} is not a range: expected finite ends, the "
+                                 "first below the second",
+                                 what, low, high));
+}
+
+// The rows of `table` whose `x_column` lies in [from, to] (each end optional).
+CsvTable rows_within(const CsvTable& table, const std::string& x_column, const PlotRange& range) {
+  if (!range.from && !range.to) return table;
+  const std::vector<double>& x = table.column(x_column);
+  CsvTable within(table.columns);
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    if ((range.from && x[r] < *range.from) || (range.to && x[r] > *range.to)) continue;
+    for (std::size_t c = 0; c < table.columns.size(); ++c)
+      within.values[c].push_back(table.values[c][r]);
+  }
+  if (within.rows() == 0)
+    throw InputError(fmt::format("no row of the log has {} within {} to {}", x_column,
+                                 range.from ? fmt::format("{:g}", *range.from) : "its start",
+                                 range.to ? fmt::format("{:g}", *range.to) : "its end"));
+  return within;
+}
+
+}  // namespace
+
 void plot_log_columns(const std::filesystem::path& log, const std::vector<std::string>& columns,
-                      const std::filesystem::path& output, const std::string& x_column) {
+                      const std::filesystem::path& output, const std::string& x_column,
+                      const PlotRange& range) {
+  if (range.from && range.to) check_range(*range.from, *range.to, "--from/--to");
+  for (const auto& end : {range.from, range.to})
+    if (end && !std::isfinite(*end)) throw InputError("--from and --to must be finite numbers");
+  if (range.y_limits) check_range(range.y_limits->first, range.y_limits->second, "--ylim");
   const std::string format = output.extension() == ".png"   ? "png"
                              : output.extension() == ".svg" ? "svg"
                                                             : "";
@@ -289,7 +331,12 @@ void plot_log_columns(const std::filesystem::path& log, const std::vector<std::s
   for (const std::string& column : columns)
     if (std::find(used.begin(), used.end(), column) == used.end()) used.push_back(column);
   // Only the columns drawn are read: a sweep's table has text columns beside its numbers.
-  const CsvTable data = figure_data(figure, read_csv_columns(log, used), kFigureWidth_px);
+  if (range.from || range.to)
+    figure.x_range = {range.from.value_or(-std::numeric_limits<double>::infinity()),
+                      range.to.value_or(std::numeric_limits<double>::infinity())};
+  figure.y_range = range.y_limits;
+  const CsvTable data =
+      figure_data(figure, rows_within(read_csv_columns(log, used), x_column, range), kFigureWidth_px);
   write_csv_table(data_path, data);
   write_file_atomically(script_path, figure_script(figure, data.columns, data_path.string(),
                                                    stem.string(), {format}));

@@ -17,7 +17,9 @@
 // The figures are drawn by as many gnuplot processes as there are cores.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/csv.hpp"
@@ -46,6 +48,8 @@ struct FigureSpec {
   std::vector<PlotPanel> panels;
   std::string x_column = "time_s";
   std::string x_label = "time (s)";
+  /// The axes' ranges [low, high] (gnuplot's autoscale where not given).
+  std::optional<std::pair<double, double>> x_range = std::nullopt, y_range = std::nullopt;
 };
 
 /// The standard figures (above) for a model and the columns its log has; a figure whose
@@ -85,11 +89,20 @@ std::vector<FigureFiles> write_figures(const std::filesystem::path& run_dir,
                                        const std::vector<FigureSpec>& figures, const CsvTable& log,
                                        const std::function<void(int, int)>& on_figure = {});
 
+/// What `bipedsim plot` draws of a log: rows whose x lies in [from, to] (each end optional), the
+/// y axis over `y_limits` (autoscaled when not given).
+struct PlotRange {
+  std::optional<double> from, to;
+  std::optional<std::pair<double, double>> y_limits;
+};
+
 /// `bipedsim plot`: the named columns of a CSV log over `x_column`, in one panel, into `output`
 /// (.png or .svg, by its extension); the script goes beside it as <stem>.gp, the data it reads
-/// (figure_data of the log) as <stem>.csv. Throws InputError for an unknown column or extension,
-/// or when <stem>.csv is the log itself.
+/// (figure_data of the log's rows within the range, so a zoom keeps every sample) as <stem>.csv.
+/// Throws InputError for an unknown column or extension, when <stem>.csv is the log itself, for
+/// a range that is empty (from >= to, low >= high, non-finite ends) or holds no row.
 void plot_log_columns(const std::filesystem::path& log, const std::vector<std::string>& columns,
-                      const std::filesystem::path& output, const std::string& x_column = "time_s");
+                      const std::filesystem::path& output, const std::string& x_column = "time_s",
+                      const PlotRange& range = {});
 
 }  // namespace bipedsim
