@@ -349,7 +349,34 @@ TEST(Cli, GaitBadParametersExit2) {
   const Outcome m = run("gait_model", "gait -o '" + dir.string() + "' --model '" + pendulum + "'");
   EXPECT_EQ(m.exit_code, 2) << m.out << m.err;
   EXPECT_NE(m.err.find("not a biped"), std::string::npos) << m.err;
-  EXPECT_FALSE(fs::exists(dir / "walk.yaml"));
+  EXPECT_FALSE(fs::exists(dir / (dir.filename().string() + ".yaml")));
+}
+
+TEST(Cli, GaitNamesThePlanAfterItsFolderAndKeepsAnEarlierOne) {
+  // issue 22, part 6: without --name the plan (its files, its scenario's name and so its
+  // results folder) is named after the output folder; an earlier plan there is not overwritten
+  // without --force, and the message says which flags go on.
+  const fs::path dir = temp_dir("gait_names") / "slow_gait";
+  fs::remove_all(dir);
+  const Outcome first = run("gait_names", "gait -o '" + dir.string() + "/' --steps 2");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_TRUE(fs::exists(dir / "slow_gait.yaml"));
+  EXPECT_TRUE(fs::exists(dir / "slow_gait.csv"));
+  EXPECT_NE(slurp(dir / "slow_gait.yaml").find("\nname: slow_gait\n"), std::string::npos);
+  const std::string before = slurp(dir / "slow_gait.csv");
+  const Outcome again = run("gait_names", "gait -o '" + dir.string() + "' --steps 3");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("the files of an earlier plan (slow_gait.yaml, slow_gait.csv); pass "
+                           "--force to overwrite them, or --out another folder"),
+            std::string::npos)
+      << again.err;
+  EXPECT_EQ(slurp(dir / "slow_gait.csv"), before);
+  const Outcome forced = run("gait_names", "gait -o '" + dir.string() + "' --steps 3 --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_NE(slurp(dir / "slow_gait.csv"), before);
+  const Outcome named = run("gait_names", "gait -o '" + dir.string() + "' --name other");
+  EXPECT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_TRUE(fs::exists(dir / "other.yaml"));
 }
 
 }  // namespace

@@ -181,7 +181,7 @@ elseif(STEP STREQUAL "cli")
   # `gait` without --model plans on the paper's biped: the moved prefix's copy, which the
   # scenario it writes names.
   run_checked(out ${bipedsim} gait -o ${cli}/gait)
-  file(STRINGS ${cli}/gait/walk.yaml model_line REGEX "^model: ")
+  file(STRINGS ${cli}/gait/gait.yaml model_line REGEX "^model: ")  # named after its folder
   expect_match("${model_line}" "^model: (.*/)?moved/${EXAMPLESDIR}/models/paper_biped.yaml$"
     "the model of the walk bipedsim gait wrote")
   message(STATUS "installed bipedsim: ${version}${out}")

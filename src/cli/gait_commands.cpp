@@ -10,6 +10,7 @@
 #include "cli/examples_folder.hpp"
 #include "core/input_error.hpp"
 #include "model/model.hpp"
+#include "report/results_folder.hpp"
 
 namespace bipedsim {
 namespace {
@@ -17,7 +18,8 @@ namespace {
 struct GaitArgs {
   std::string model;  // empty: the paper's biped
   std::string out;
-  std::string name = "walk";
+  std::string name;  // empty: the output folder's name
+  bool force = false;
   GaitParameters p;
 };
 
@@ -25,17 +27,30 @@ struct GaitArgs {
 // source tree (examples_file).
 std::filesystem::path paper_model_file() { return examples_file("models/paper_biped.yaml"); }
 
+// The plan's name (its files', its scenario's, and so its results folder's): --name, else the
+// output folder's own name ("walk" for a folder such as "." that has none).
+std::string plan_name(const GaitArgs& args) {
+  if (!args.name.empty()) return args.name;
+  std::filesystem::path out = std::filesystem::path(args.out).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();  // "mywalk/" is the folder mywalk
+  const std::string folder = out.filename().string();
+  return folder.empty() || folder == "." || folder == ".." ? "walk" : folder;
+}
+
 int cmd_gait(const GaitArgs& args) {
   const std::filesystem::path model_file =
       args.model.empty() ? paper_model_file() : std::filesystem::path(args.model);
   const Model model = load_model(model_file.string());
+  const std::string name = plan_name(args);
+  check_results_folder(args.out, {name + ".yaml", name + ".csv"}, args.force,
+                       "the files of an earlier plan");
   const Gait gait = make_gait(model, args.p);
-  const GaitFiles files = write_gait_files(model, gait, model_file, args.out, args.name);
+  const GaitFiles files = write_gait_files(model, gait, model_file, args.out, name);
   const GaitStep& last = gait.steps.back();
   fmt::print("{}: {} steps of {} m every {} s, {} keyframes, {} contact-signal events, "
              "{:.4g} s to run\n  wrote {} and {}\n  planned: first liftoff at {:.4g} s, last "
              "touchdown at {:.4g} s, the feet end at x = {:.4g} m\n  run it: bipedsim run {}\n",
-             args.name, args.p.steps, args.p.step_length_m, args.p.step_time_s,
+             name, args.p.steps, args.p.step_length_m, args.p.step_time_s,
              gait.time_s.size(), gait.events.size(), gait.duration_s, files.scenario.string(),
              files.trajectory.string(), gait.walk_start_s, last.touchdown_s, last.to_x_m,
              files.scenario.string());
@@ -55,8 +70,11 @@ void register_gait_command(CLI::App& app, std::function<void(std::function<int()
                   "Biped model file (YAML); default: the paper's, examples/models/paper_biped.yaml")
       ->type_name("FILE");
   cmd->add_option("-o,--out", args->out, "Output folder")->type_name("DIR")->required();
-  cmd->add_option("--name", args->name, "File names: NAME.yaml and NAME.csv")
-      ->capture_default_str();
+  cmd->add_option("--name", args->name,
+                  "The plan's name: its files NAME.yaml and NAME.csv, the scenario's name (and so\n"
+                  "its results folder, results/NAME); default: the output folder's name");
+  cmd->add_flag("--force", args->force,
+                "Overwrite NAME.yaml and NAME.csv of an earlier plan in the output folder");
   cmd->add_option("--step-length", p.step_length_m, "Step length, m")->capture_default_str();
   cmd->add_option("--step-time", p.step_time_s, "Time of one step (single + double support), s")
       ->capture_default_str();

@@ -8,7 +8,8 @@
 namespace bipedsim {
 
 void check_results_folder(const std::filesystem::path& dir,
-                          std::initializer_list<std::string_view> result_files, bool force) {
+                          std::initializer_list<std::string_view> result_files, bool force,
+                          std::string_view what) {
   if (force) return;
   std::string found;
   for (std::string_view name : result_files) {
@@ -18,7 +19,7 @@ void check_results_folder(const std::filesystem::path& dir,
   }
   if (found.empty()) return;
   throw InputError(SourceLocation{dir.string(), 0, 0},
-                   "the folder holds the results of an earlier run (" + found +
+                   "the folder holds " + std::string(what) + " (" + found +
                        "); pass --force to overwrite them, or --out another folder");
 }
 

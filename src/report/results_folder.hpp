@@ -8,10 +8,12 @@
 namespace bipedsim {
 
 /// Throws InputError when `dir` holds any of `result_files` (e.g. log.csv, summary.json for
-/// `bipedsim run`) and `force` is false; the message names the files and says how to proceed
-/// (--force, or another --out). A folder that does not exist, or holds other files only (the
-/// .partial files of a run that was killed, a scenario), is fine.
+/// `bipedsim run`) and `force` is false; the message says the folder holds `what` (default "the
+/// results of an earlier run"), names the files and says how to proceed (--force, or another
+/// --out). A folder that does not exist, or holds other files only (the .partial files of a run
+/// that was killed, a scenario), is fine.
 void check_results_folder(const std::filesystem::path& dir,
-                          std::initializer_list<std::string_view> result_files, bool force);
+                          std::initializer_list<std::string_view> result_files, bool force,
+                          std::string_view what = "the results of an earlier run");
 
 }  // namespace bipedsim
