@@ -26,6 +26,7 @@
 #include "report/figures.hpp"
 #include "report/html_report.hpp"
 #include "report/progress.hpp"
+#include "report/robot_drawing.hpp"
 #include "report/run_progress.hpp"
 
 namespace {
@@ -470,6 +471,59 @@ TEST(Report, PageComparesAWalkWithThePaper) {
 }
 
 // --------------------------------------------------------------------------------------------
+
+// Pixels of `surface` within 12 levels per channel of colour (r, g, b) in 0..1.
+int pixels_near(cairo_surface_t* surface, double r, double g, double b) {
+  cairo_surface_flush(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  int count = 0;
+  for (int y = 0; y < cairo_image_surface_get_height(surface); ++y)
+    for (int x = 0; x < cairo_image_surface_get_width(surface); ++x) {
+      const unsigned char* px = data + y * stride + 4 * x;  // ARGB32, native endian: B, G, R, A
+      if (std::abs(px[2] - 255 * r) <= 12 && std::abs(px[1] - 255 * g) <= 12 &&
+          std::abs(px[0] - 255 * b) <= 12)
+        ++count;
+    }
+  return count;
+}
+
+TEST(Drawing, TwoLegsGetTwoColoursWhateverTheyAreCalled) {
+  // issue 22, part 7: legs named front_*/back_* (no _l/_r) are the two chains below the pelvis
+  // that end in contact points: the first is drawn light blue, the second dark blue, the
+  // pelvis and torso grey (robot_drawing.cpp's fill colours).
+  ModelBuilder m("other_names");
+  const Shape bone{Shape::Kind::segment, {0.0, 0.0}, {0.0, -0.4}, {}, {}, 0.03};
+  m.body("pelvis", 6.0, {0.0, 0.0}, 0.01, bone).body("torso", 8.0, {0.0, 0.2}, 0.1, bone);
+  for (const std::string s : {"front", "back"}) {
+    m.body(s + "_thigh", 4.0, {0.0, -0.2}, 0.05, bone).body(s + "_shin", 3.0, {0.0, -0.2}, 0.04, bone);
+    m.point(s + "_sole", s + "_shin", {0.0, -0.4});
+  }
+  m.planar("base", "world", "pelvis").weld("spine", "pelvis", "torso", {0.0, 0.0});
+  for (const std::string s : {"front", "back"})
+    m.revolute(s + "_hip", "pelvis", s + "_thigh", {0.0, 0.0})
+        .revolute(s + "_knee", s + "_thigh", s + "_shin", {0.0, -0.4});
+  const Model model = m.build();
+  RobotPose pose;
+  pose.q = VecX::Zero(model.nq());
+  pose.q[1] = 0.8;
+  pose.q[model.joint_coordinate("front_hip")] = 0.4;   // the legs apart, so both show
+  pose.q[model.joint_coordinate("back_hip")] = -0.4;
+  pose.point_force_N.assign(model.spec().points.size(), Vec2::Zero());
+  pose.point_in_contact.assign(model.spec().points.size(), false);
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+  cairo_t* cr = cairo_create(surface);
+  DynamicsData data(model);
+  draw_scene(cr, model, data, pose, fit_view(0.0, 400, 300, model_height_m(model)), 400, 300,
+             1e-3, {});
+  const int light = pixels_near(surface, 0.62, 0.76, 0.93), dark = pixels_near(surface, 0.17, 0.38, 0.72),
+            grey = pixels_near(surface, 0.62, 0.62, 0.64);
+  cairo_destroy(cr);
+  cairo_surface_destroy(surface);
+  EXPECT_GT(light, 100);
+  EXPECT_GT(dark, 100);
+  EXPECT_GT(grey, 50);  // the pelvis and torso
+}
 
 TEST(Csv, ReadsBackWhatTheWriterWroteAndNamesTheBadLine) {
   const fs::path dir = temp_dir("csv");

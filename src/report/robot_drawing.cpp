@@ -132,6 +132,59 @@ Side side_of(const std::string& body) {
   if (ends_with(body, "_r") || ends_with(body, "_right")) return Side::right;
   return Side::centre;
 }
+
+// Each body's side. By name when any body's name says it (_l, _left, _r, _right); else from the
+// tree: the first body from the root with two child chains that end in contact points (the
+// pelvis of a biped) gives its first such chain the left side and its second the right.
+std::vector<Side> body_sides(const ModelSpec& spec) {
+  const std::size_t n = spec.bodies.size();
+  std::vector<Side> sides(n, Side::centre);
+  bool named = false;
+  for (std::size_t b = 0; b < n; ++b) {
+    sides[b] = side_of(spec.bodies[b].name);
+    named = named || sides[b] != Side::centre;
+  }
+  if (named) return sides;
+  auto index = [&](const std::string& name) {
+    for (std::size_t b = 0; b < n; ++b)
+      if (spec.bodies[b].name == name) return static_cast<int>(b);
+    return -1;
+  };
+  std::vector<std::vector<int>> children(n);
+  std::vector<int> roots, parent(n, -1);
+  for (const Joint& j : spec.joints) {
+    const int child = index(j.child), up = index(j.parent);
+    if (child < 0) continue;
+    parent[static_cast<std::size_t>(child)] = up;
+    if (up < 0) roots.push_back(child);
+    else children[static_cast<std::size_t>(up)].push_back(child);
+  }
+  std::vector<char> has_points(n, 0);  // the body or one below it carries a contact point
+  for (const Point& point : spec.points)
+    for (int b = index(point.body); b >= 0; b = parent[static_cast<std::size_t>(b)])
+      has_points[static_cast<std::size_t>(b)] = 1;
+  auto mark = [&](int top, Side side, auto&& self) -> void {
+    sides[static_cast<std::size_t>(top)] = side;
+    for (int c : children[static_cast<std::size_t>(top)]) self(c, side, self);
+  };
+  for (std::vector<int> level = roots; !level.empty();) {
+    std::vector<int> next;
+    for (int b : level) {
+      std::vector<int> legs;
+      for (int c : children[static_cast<std::size_t>(b)])
+        if (has_points[static_cast<std::size_t>(c)]) legs.push_back(c);
+      if (legs.size() >= 2) {
+        mark(legs[0], Side::left, mark);
+        mark(legs[1], Side::right, mark);
+        return sides;
+      }
+      next.insert(next.end(), children[static_cast<std::size_t>(b)].begin(),
+                  children[static_cast<std::size_t>(b)].end());
+    }
+    level = std::move(next);
+  }
+  return sides;
+}
 Rgb fill_of(Side s) {
   switch (s) {
     case Side::left: return {0.62, 0.76, 0.93};
@@ -197,11 +250,11 @@ void draw_ground(const Painter& p, int width_px, int height_px, const View& view
   }
 }
 
-void draw_body(const Painter& p, const Model& model, const DynamicsData& data, int b) {
+void draw_body(const Painter& p, const Model& model, const DynamicsData& data, int b, Side side) {
   cairo_t* cr = p.cr();
   const Body& body = model.spec().bodies[static_cast<std::size_t>(b)];
   const Transform2 t = body_to_world(model, data, b);
-  const Rgb fill = fill_of(side_of(body.name));
+  const Rgb fill = fill_of(side);
   const Rgb edge{0.10, 0.12, 0.18};
   const Shape& s = body.shape;
   switch (s.kind) {
@@ -295,9 +348,10 @@ void draw_scene(cairo_t* cr, const Model& model, DynamicsData& data, const Robot
 
   forward_kinematics(model, pose.q, VecX(), data);
   const auto& spec = model.spec();
+  const std::vector<Side> sides = body_sides(spec);
   for (Side side : {Side::left, Side::centre, Side::right})
     for (std::size_t b = 0; b < spec.bodies.size(); ++b)
-      if (side_of(spec.bodies[b].name) == side) draw_body(p, model, data, static_cast<int>(b));
+      if (sides[b] == side) draw_body(p, model, data, static_cast<int>(b), side);
 
   // Joints: a small ring at each revolute joint (the origin of the body it carries).
   for (const Joint& j : spec.joints) {
