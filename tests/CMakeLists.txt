@@ -27,7 +27,9 @@ endfunction()
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(test_source ${TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
-  add_executable(${test_name} ${test_source})
+  # With the executable's LeakSanitizer suppressions: a test that draws text in-process meets
+  # fontconfig's caches as the executable does.
+  add_executable(${test_name} ${test_source} ${PROJECT_SOURCE_DIR}/src/cli/sanitizer_suppressions.cpp)
   bipedsim_layers_included(${test_source} test_layers)
   # The layers are read from its includes: an edited test configures again, so that an include
   # added to it links its layer.

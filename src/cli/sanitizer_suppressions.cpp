@@ -1,5 +1,5 @@
-// LeakSanitizer suppressions of the bipedsim executable, in effect only in a sanitized build.
-// Why: Cairo's text drawing (the animation's labels) goes through fontconfig, which keeps its
+// LeakSanitizer suppressions of the bipedsim executable and the test programs, in effect only in
+// a sanitized build. Why: Cairo's text drawing (the animation's labels) goes through fontconfig, which keeps its
 // font caches for the life of the process by design; they are not our leaks. Everything else
 // is still checked.
 #if defined(__SANITIZE_ADDRESS__)
