@@ -136,8 +136,12 @@ bool RobotSystem::stiff_jacobian(double t, const SimState& state, StiffJacobian&
 
 // Bits: each servo at its torque limit, then the contact's (GroundContact::smooth_branch). A
 // robot without torque limits, on the paper's ground without a Coulomb limit, has one branch.
+// A step asks for the branch of one state up to three times (its start for the substep and for
+// the linearisation, its end, the next step's start): computed once a state.
 std::uint64_t RobotSystem::smooth_branch(double t, const SimState& state) {
   if (!may_kink_) return 0;
+  if (branch_valid_ && t == branch_state_.time_s && same_state(state, branch_state_))
+    return branch_;
   kinematics_at(state);
   if (setup_.trajectory) setup_.trajectory->sample_all(t, samples_);
   std::uint64_t bits = 0;
@@ -145,6 +149,10 @@ std::uint64_t RobotSystem::smooth_branch(double t, const SimState& state) {
   for (int s = 0; s < servos && s < 64; ++s)
     if (servo_command(static_cast<size_t>(s), state).pid.saturated) bits |= std::uint64_t{1} << s;
   if (setup_.ground) bits |= contact_.smooth_branch(data_, state, servos);
+  copy_state(state, branch_state_);
+  branch_state_.time_s = t;
+  branch_ = bits;
+  branch_valid_ = true;
   return bits;
 }
 

@@ -124,6 +124,9 @@ class RobotSystem final : public System {
   VecX kinematics_q_, kinematics_qd_;
   bool kinematics_valid_ = false;
   bool may_kink_ = false;  // a force law can switch branch (see smooth_branch)
+  SimState branch_state_;  // the state branch_ is smooth_branch of (when branch_valid_)
+  std::uint64_t branch_ = 0;
+  bool branch_valid_ = false;
 };
 
 }  // namespace bipedsim
