@@ -257,7 +257,7 @@ TEST(Cli, RunPrintsNotesAboutLeftOutKeys) {
   const Outcome o = run("notes", "run '" + file + "' --out '" + out.string() +
                                      "' --set integrator.type=cvode --no-report");
   ASSERT_EQ(o.exit_code, 0) << o.out << o.err;
-  EXPECT_NE(o.out.find("note: integrator.dt_s"), std::string::npos) << o.out;
+  EXPECT_NE(o.err.find("note: integrator.dt_s"), std::string::npos) << o.err;
   // A passive run reports its energy drift instead of the tables.
   EXPECT_NE(o.out.find("energy drift"), std::string::npos) << o.out;
   EXPECT_EQ(o.out.find("peak |torque|"), std::string::npos) << o.out;

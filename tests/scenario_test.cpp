@@ -842,11 +842,12 @@ TEST(RunnerModules, BouncesAndChatterAreTold) {
   EXPECT_GT(s.max_rise_after_touchdown_m, 1e-4);
 }
 
-TEST(RunnerModules, AFallenRobotCompletesItsRun) {
-  // A hard shove on the torso tips the robot over; the run goes on to the end.
+TEST(RunnerModules, AFallenRobotCompletesItsRunWhenTheFallDoesNotStopIt) {
+  // A hard shove on the torso tips the robot over; with fall.stop false the run goes on to the end.
   const fs::path out = fresh_dir("fall");
   const std::vector<Override> sets{
       parse_override("duration_s=2"), parse_override("initial.q.z_hip=0.85"),
+      parse_override("fall.stop=false"),
       parse_override("pushes=[{body: torso, point_m: [0, 0.5], force_N: [400, 0], start_s: 0.1, "
                      "end_s: 0.4}]")};
   const RunResult r = run_scenario(load_scenario(kStand, sets), out, sets);
@@ -859,7 +860,27 @@ TEST(RunnerModules, AFallenRobotCompletesItsRun) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j.at("completed"), true);
   EXPECT_EQ(j.at("fell"), true);
+  EXPECT_EQ(j.at("stopped_at_fall"), false);
   EXPECT_DOUBLE_EQ(j.at("fall_time_s").get<double>(), r.fall_time_s);
+}
+
+TEST(RunnerModules, AFallenRobotStopsThereByDefault) {
+  // The same shove without fall.stop: the run ends at the step that reached the fall's sample.
+  const fs::path out = fresh_dir("fall_stops");
+  const std::vector<Override> sets{
+      parse_override("duration_s=2"), parse_override("initial.q.z_hip=0.85"),
+      parse_override("pushes=[{body: torso, point_m: [0, 0.5], force_N: [400, 0], start_s: 0.1, "
+                     "end_s: 0.4}]")};
+  const Scenario s = load_scenario(kStand, sets);
+  const RunResult r = run_scenario(s, out, sets);
+  EXPECT_FALSE(r.sim.completed);
+  EXPECT_TRUE(r.sim.stopped);
+  EXPECT_TRUE(r.fell);
+  EXPECT_TRUE(r.stopped_at_fall);
+  EXPECT_GE(r.sim.end_time_s, r.fall_time_s);
+  EXPECT_LE(r.sim.end_time_s, r.fall_time_s + s.options.dt_s + 1e-12);
+  EXPECT_EQ(r.sim.message, fall_message(r));
+  EXPECT_NE(r.fall_reason.find(" > 1 rad"), std::string::npos) << r.fall_reason;
 }
 
 }  // namespace

@@ -336,6 +336,45 @@ TEST(Divergence, StopsNamesCoordinateAndTimeAndKeepsTheLog) {
   std::printf("divergence message: %s\n", r.message.c_str());
 }
 
+// A stop flag set by the log sink ends the run after the step that handed over that sample: the
+// pendulum released from 0.5 rad is stopped at its first sample below 0 rad (a quarter period,
+// about 0.5 s), with every integrator, and the log ends where the state stands.
+TEST(Stop, TheSinksFlagEndsTheRunAtThatSample) {
+  const Model model = simple_pendulum(1.0, 1.0);
+  for (const IntegratorKind kind :
+       {IntegratorKind::rk4, IntegratorKind::rosenbrock2, IntegratorKind::cvode}) {
+    SCOPED_TRACE(std::string(to_string(kind)));
+    PassiveSystem system(model);
+    SimState state(model.nq(), 0);
+    state.q[0] = 0.5;
+    // Samples every 10 ms between steps of 4 ms: the stop sample is interpolated inside a step.
+    SimOptions options = sim_options(3.0, 4e-3, kind, 100.0);
+    bool stop = false;
+    double stop_sample_s = NAN;
+    std::vector<double> times;
+    const SimResult r = simulate(
+        system, state, options,
+        [&](const SimState& s) {
+          times.push_back(s.time_s);
+          if (!stop && s.q[0] < 0.0) {
+            stop = true;
+            stop_sample_s = s.time_s;
+          }
+        },
+        {}, StopRequest{nullptr, &stop});
+    EXPECT_TRUE(r.stopped) << r.message;
+    EXPECT_FALSE(r.completed);
+    EXPECT_FALSE(r.interrupted);
+    EXPECT_FALSE(r.diverged);
+    EXPECT_NEAR(stop_sample_s, 0.5, 0.02);  // a quarter of 2 pi sqrt(1 / 9.81) = 2.006 s
+    EXPECT_GE(r.end_time_s, stop_sample_s);
+    EXPECT_LE(r.end_time_s, stop_sample_s + options.dt_s + 1e-12);
+    EXPECT_EQ(times.back(), r.end_time_s);
+    EXPECT_EQ(state.time_s, r.end_time_s);
+    EXPECT_NE(r.message.find("stopped as asked"), std::string::npos) << r.message;
+  }
+}
+
 TEST(Divergence, NonFiniteInitialStateIsAnInputError) {
   ExplodingSystem system;
   SimState state(2, 0);

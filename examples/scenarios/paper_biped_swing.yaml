@@ -14,6 +14,7 @@ integrator: {type: rk4, dt_s: 1.0e-4}
 output: {rate_hz: 200}
 servos: {enabled: false}   # a passive chain (servos default to on for every actuated joint)
 ground: {enabled: false}   # falling freely (the ground defaults to on for a model with points)
+fall: {stop: false}        # it falls by design: run the whole 2 s (a fall otherwise ends a run)
 initial:
   q:
     z_hip: 0.95        # m, 10 cm above standing height

@@ -3,7 +3,8 @@
 // Exit codes: 0 ok, 2 bad input (a file, an argument, a results folder that --force would
 // overwrite; the message goes to stderr), 3 the simulation diverged or was interrupted (SIGINT,
 // SIGTERM; the log up to there is kept), 4 a program the report needs (gnuplot, ffmpeg) is
-// missing, 1 anything else.
+// missing, 5 the robot fell and `run --fail-on-fall` was given (a fall is otherwise a result:
+// exit 0, summary.json fell: true), 1 anything else.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -52,6 +53,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;  // or interrupted: the run stopped before its end
+constexpr int kExitFell = 5;      // `run --fail-on-fall` and the robot fell
 
 // ---------------------------------------------------------------------------------------------
 // run
@@ -61,6 +63,7 @@ struct RunArgs {
   std::string out;
   std::vector<std::string> sets;
   bool force = false;
+  bool fail_on_fall = false;
   RunReportOptions report;  // figures, animation, report.html (src/cli/report_commands)
 };
 
@@ -116,30 +119,11 @@ void print_tables(const RunResult& run) {
   }
 }
 
-int cmd_run(const RunArgs& args) {
-  std::vector<Override> overrides;
-  for (const auto& text : args.sets) overrides.push_back(parse_override(text));
-  const Scenario scenario = load_scenario(args.scenario, overrides);
-  for (const std::string& note : scenario.notes) fmt::print("note: {}\n", note);
-  const std::filesystem::path out =
-      args.out.empty() ? std::filesystem::path("results") / scenario.name
-                       : std::filesystem::path(args.out);
-  check_results_folder(out, {"log.csv", "summary.json"}, args.force);
-  RunProgress progress(out / "log.csv.partial", scenario.initial.time_s,
-                       scenario.initial.time_s + scenario.options.duration_s,
-                       progress_wanted(args.report.quiet));
-  RunResult run;
-  std::string signal;
-  {
-    const InterruptFlag interrupt;  // Ctrl-C stops the run at the next sample, the log whole
-    run = run_scenario(scenario, out, overrides, {}, interrupt.flag());
-    signal = interrupt.signal_name();
-  }
-  progress.finish(run.sim.completed);
+// The run's one-line outcome after its name: time, steps, integrator, speed, events, and the
+// fall or the energy drift.
+void print_run_line(const Scenario& scenario, const RunResult& run) {
   const SimResult& sim = run.sim;
   const double simulated = sim.end_time_s - scenario.initial.time_s;
-  const SimOptions& o = scenario.options;
-  const std::string integrator = describe_integrator(o);
   std::string outcome;
   if (run.passive)
     outcome = "energy drift " + (std::isfinite(run.energy_drift_rel)
@@ -147,17 +131,19 @@ int cmd_run(const RunArgs& args) {
                                      : fmt::format("{:.3g} J", run.energy_max_drift_J));
   else
     outcome = run.fell ? fmt::format("FELL at t = {:.4g} s", run.fall_time_s) : "did not fall";
-  if (sim.completed) {
-    fmt::print("{}: {:.6g} s simulated in {} steps ({}) in {:.3g} s wall ({:.3g}x real time); "
-               "{} contact events; {}; {} rows in {}\n",
-               scenario.name, simulated, sim.steps, integrator, sim.wall_time_s,
-               sim.wall_time_s > 0 ? simulated / sim.wall_time_s : 0.0, sim.guard_events,
-               outcome, run.rows, run.log_path.string());
-    if (!sim.plan.note.empty()) fmt::print("note: {}\n", sim.plan.note);
-    print_tables(run);
-    std::fflush(stdout);
-    return report_after_run(scenario.model_path, out, args.report);
-  }
+  fmt::print("{}: {:.6g} s simulated in {} steps ({}) in {:.3g} s wall ({:.3g}x real time); "
+             "{} contact events; {}; {} rows in {}\n",
+             scenario.name, simulated, sim.steps, describe_integrator(scenario.options),
+             sim.wall_time_s, sim.wall_time_s > 0 ? simulated / sim.wall_time_s : 0.0,
+             sim.guard_events, outcome, run.rows, run.log_path.string());
+  if (!sim.plan.note.empty()) fmt::print("note: {}\n", sim.plan.note);
+}
+
+// A run that diverged or was interrupted: what happened on stderr, the report when it helps.
+int report_unfinished_run(const RunArgs& args, const Scenario& scenario, const RunResult& run,
+                          const std::filesystem::path& out, const std::string& signal) {
+  const SimResult& sim = run.sim;
+  if (run.fell) fmt::print("{}\n", fall_message(run));  // said first, as for a finished run
   std::fflush(stdout);
   fmt::print(stderr, "{}: {}{}\n{} rows kept in {}; {} says completed: false\n", scenario.name,
              sim.message, signal.empty() ? "" : " (" + signal + ")", run.rows,
@@ -173,6 +159,37 @@ int cmd_run(const RunArgs& args) {
     fmt::print(stderr, "no report: {}\n", e.what());
   }
   return kExitDiverged;
+}
+
+int cmd_run(const RunArgs& args) {
+  std::vector<Override> overrides;
+  for (const auto& text : args.sets) overrides.push_back(parse_override(text));
+  const Scenario scenario = load_scenario(args.scenario, overrides);
+  for (const std::string& note : scenario.notes) fmt::print(stderr, "note: {}\n", note);
+  const std::filesystem::path out =
+      args.out.empty() ? std::filesystem::path("results") / scenario.name
+                       : std::filesystem::path(args.out);
+  check_results_folder(out, {"log.csv", "summary.json"}, args.force);
+  RunProgress progress(out / "log.csv.partial", scenario.initial.time_s,
+                       scenario.initial.time_s + scenario.options.duration_s,
+                       progress_wanted(args.report.quiet));
+  RunResult run;
+  std::string signal;
+  {
+    const InterruptFlag interrupt;  // Ctrl-C stops the run at the next sample, the log whole
+    run = run_scenario(scenario, out, overrides, {}, interrupt.flag());
+    signal = interrupt.signal_name();
+  }
+  progress.finish(run.sim.completed);
+  if (!run.sim.completed && !run.stopped_at_fall)
+    return report_unfinished_run(args, scenario, run, out, signal);
+  if (run.fell) fmt::print("{}\n", fall_message(run));  // the result, said first
+  print_run_line(scenario, run);
+  print_tables(run);
+  std::fflush(stdout);
+  const int report = report_after_run(scenario.model_path, out, args.report);
+  if (report != kExitOk) return report;
+  return run.fell && args.fail_on_fall ? kExitFell : kExitOk;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -318,6 +335,9 @@ void register_run_command(CLI::App& app, const SetAction& set_action) {
   run->add_flag("--force", args->force,
                 "Overwrite the results (log.csv, summary.json) of an earlier run in the output "
                 "folder");
+  run->add_flag("--fail-on-fall", args->fail_on_fall,
+                "Exit with 5 when the robot falls (for scripts; a fall is otherwise a result:\n"
+                "exit 0, summary.json fell: true)");
   add_run_report_options(*run, args->report, true);
   run->footer(
       "log.csv columns: time_s, every q by coordinate name, every qd as <name>_rate; per servo\n"
@@ -325,7 +345,10 @@ void register_run_command(CLI::App& app, const SetAction& set_action) {
       "<point>_contact; per foot <foot>_fx_N, <foot>_slide_m, <foot>_contact, <foot>_signal;\n"
       "com_x_m, com_z_m, cop_x_m (nan when nothing pushes), kinetic_J, potential_J, energy_J.\n"
       "Numbers round-trip exactly.\n"
-      "summary.json: completed, fell, fall_time_s, duration_s, joints (torque, tracking),\n"
+      "A fall ends the run at the sample that met the scenario's fall criteria (the first\n"
+      "line says FELL at t = ...; fall: {stop: false} runs on to the end).\n"
+      "summary.json: completed, fell, fall_time_s, fall_reason, stopped_at_fall, duration_s,\n"
+      "end_time_s, joints (torque, tracking),\n"
       "feet (peak force, penetration, slide), contacts (touchdowns, liftoffs, bounces,\n"
       "chatter), events, integrator, wall_time_s, energy drift (passive robots only).\n"
       "The format: docs/scenario_format.md. Unless --no-report: model.yaml (the model's copy),\n"
@@ -377,7 +400,8 @@ int main_impl(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 ok, 2 bad input (message on stderr), 3 the simulation diverged or was\n"
       "interrupted (Ctrl-C; the log up to there is kept), 4 a program the report needs\n"
-      "(gnuplot, ffmpeg) is missing.\n"
+      "(gnuplot, ffmpeg) is missing, 5 the robot fell under run --fail-on-fall (a fall is\n"
+      "otherwise exit 0 with fell: true in summary.json).\n"
       "Run 'bipedsim <command> --help' for the options of a command.");
 
   // Each command stores its action when it is parsed; exactly one is (require_subcommand).

@@ -42,16 +42,30 @@ img, video { max-width: 100%; border: 1px solid #dde; }
 .note { font-size: 13px; color: #555; }
 )";
 
+// Why a run did not reach its end, from its summary.
+std::string why_unfinished(const Json& summary) {
+  if (summary.value("stopped_at_fall", false)) return "no (stopped at the fall)";
+  if (summary.value("interrupted", false)) return "no (interrupted)";
+  return "no (diverged)";
+}
+
 // The run at a glance: completed, fell, simulated and wall time, the integrator, its message.
 std::string run_section(const Json& summary) {
   const bool completed = summary.value("completed", false);
   const bool fell = summary.value("fell", false);
   std::string h = "<h2>Run</h2>\n<table>\n";
   h += fmt::format("<tr><th>completed</th><td class=\"{}\">{}</td></tr>\n",
-                   completed ? "ok" : "bad", completed ? "yes" : "no (diverged)");
-  h += fmt::format("<tr><th>fell</th><td class=\"{}\">{}</td></tr>\n", fell ? "bad" : "ok",
-                   fell ? "yes, at t = " + number(summary, "fall_time_s") + " s" : "no");
-  h += "<tr><th>simulated time</th><td>" + number(summary, "duration_s") + " s</td></tr>\n";
+                   completed ? "ok" : "bad", completed ? "yes" : why_unfinished(summary));
+  std::string fall = "no";
+  if (fell) {
+    fall = "yes, at t = " + number(summary, "fall_time_s") + " s";
+    if (summary.contains("fall_reason") && summary["fall_reason"].is_string())
+      fall += " (" + xml_escape(summary["fall_reason"].get<std::string>()) + ")";
+  }
+  h += fmt::format("<tr><th>fell</th><td class=\"{}\">{}</td></tr>\n", fell ? "bad" : "ok", fall);
+  // What was simulated, to the run's end (an older summary has only the planned duration).
+  const char* simulated = summary.contains("simulated_s") ? "simulated_s" : "duration_s";
+  h += "<tr><th>simulated time</th><td>" + number(summary, simulated) + " s</td></tr>\n";
   h += "<tr><th>integrator</th><td>" + xml_escape(text(summary, "integrator")) + "</td></tr>\n";
   h += "<tr><th>wall time</th><td>" + number(summary, "wall_time_s", "{:.3g}") + " s (" +
        number(summary, "realtime_factor", "{:.3g}") + "&times; real time)</td></tr>\n";

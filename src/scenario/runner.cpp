@@ -5,6 +5,8 @@
 #include <limits>
 #include <set>
 
+#include <fmt/format.h>
+
 #include "dynamics/dynamics.hpp"
 #include "io/background_csv.hpp"
 #include "io/csv.hpp"
@@ -18,6 +20,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::string& point_name(const RobotSystem& system, int contact_point) {
   const auto& layout = system.contact_layout();
   return system.setup().model->spec().points[layout.points[contact_point].point].name;
+}
+
+// `value` with 3 significant digits, or as many more (up to 9) as it takes not to read as `limit`.
+std::string digits_apart(double value, double limit) {
+  std::string text = fmt::format("{:.3g}", value);
+  for (int digits = 4; digits <= 9 && std::stod(text) == limit; ++digits)
+    text = fmt::format("{:.{}g}", value, digits);
+  return text;
 }
 
 // A number for the summary, or null when it is not finite.
@@ -90,6 +100,8 @@ void add_outcome(Json& summary, const Scenario& scenario, const RunResult& run) 
   summary["interrupted"] = sim.interrupted;
   summary["fell"] = run.fell;
   summary["fall_time_s"] = number_or_null(run.fall_time_s);
+  summary["fall_reason"] = run.fell ? Json(run.fall_reason) : Json(nullptr);
+  summary["stopped_at_fall"] = run.stopped_at_fall;
   summary["message"] = sim.message;
   summary["integrator"] = std::string(to_string(scenario.options.integrator));
   summary["dt_s"] = cvode ? Json(nullptr) : Json(scenario.options.dt_s);
@@ -111,6 +123,7 @@ void add_outcome(Json& summary, const Scenario& scenario, const RunResult& run) 
   summary["duration_s"] = sim.plan.duration_s;
   summary["duration_requested_s"] = scenario.options.duration_s;
   summary["end_time_s"] = sim.end_time_s;
+  summary["simulated_s"] = sim.end_time_s - scenario.initial.time_s;
   summary["steps"] = sim.steps;
   summary["steps_planned"] = sim.plan.steps;
   summary["events"] = sim.guard_events;
@@ -326,10 +339,16 @@ void RunStatistics::sample_fall(const SimState& s) {
       fall_.base_z >= 0 && fall_.min_hip_height_m && s.q[fall_.base_z] < *fall_.min_hip_height_m;
   const bool tipped = fall_.base_pitch >= 0 && fall_.max_pitch_rad &&
                       std::abs(s.q[fall_.base_pitch]) > *fall_.max_pitch_rad;
-  if (low || tipped) {
-    run_.fell = true;
-    run_.fall_time_s = s.time_s;
-  }
+  if (!low && !tipped) return;
+  run_.fell = true;
+  run_.fall_time_s = s.time_s;
+  run_.fall_reason =
+      low ? fmt::format("hip height {} m < {:g} m", digits_apart(s.q[fall_.base_z],
+                                                               *fall_.min_hip_height_m),
+                        *fall_.min_hip_height_m)
+          : fmt::format("|pitch| {} rad > {:g} rad",
+                        digits_apart(std::abs(s.q[fall_.base_pitch]), *fall_.max_pitch_rad),
+                        *fall_.max_pitch_rad);
 }
 
 void RunStatistics::sample_energy(const RobotOutputs& out) {
@@ -443,6 +462,13 @@ void prepare_output_folder(const std::filesystem::path& output_dir, RunFiles fil
 
 }  // namespace
 
+std::string fall_message(const RunResult& run) {
+  if (!run.fell) return {};
+  return fmt::format("FELL at t = {:.4g} s ({}){}", run.fall_time_s, run.fall_reason,
+                     run.stopped_at_fall ? "; the run stops there (fall: {stop: false} goes on)"
+                                         : "");
+}
+
 std::vector<std::string> log_columns(const RobotSystem& system) {
 
   const Model& model = *system.setup().model;
@@ -497,11 +523,13 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
   std::vector<double> row(columns.size());
   RobotOutputs out = system.make_outputs();
   RunStatistics statistics(system, scenario.fall, run);
+  bool stop_at_fall = false;  // set by the sample that met the fall criteria, when they stop
   auto sink = [&](const SimState& s) {
     system.evaluate(s.time_s, s, out);
     log_row(system, s, out, row);
     if (csv) csv->row(row);
     statistics.on_sample(s, out);
+    stop_at_fall = scenario.fall.stop && run.fell;
   };
   auto on_event = [&](const GuardEvent& e, const SimState& s) { statistics.on_event(e, s); };
   std::vector<double> step_torques_Nm(scenario.setup.servos.size());
@@ -510,7 +538,12 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
     statistics.on_step(step_torques_Nm);
   };
 
-  run.sim = simulate(system, state, scenario.options, sink, on_event, interrupt, on_step);
+  run.sim = simulate(system, state, scenario.options, sink, on_event,
+                     StopRequest{interrupt, &stop_at_fall}, on_step);
+  if (run.sim.stopped) {
+    run.stopped_at_fall = true;
+    run.sim.message = fall_message(run);
+  }
   statistics.finish();
   if (csv) csv->commit();
   if (files.summary) write_json_file(run.summary_path, summary_json(scenario, run, overrides));

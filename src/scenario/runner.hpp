@@ -14,8 +14,9 @@
 //   DIR/summary.json  completed, fell, duration_s, joints, feet, contacts, ... (see RunResult).
 // Both are written under a temporary name (<file>.partial) and renamed when the run ends; a run
 // that diverged keeps its log up to the last finite state and says completed: false (one that
-// was interrupted, up to the last sample). A robot
-// that falls is not stopped: the run completes and says fell: true.
+// was interrupted, up to the last sample). A robot that falls is stopped at the sample that met
+// the fall criteria (summary.json: fell: true, stopped_at_fall: true, completed: false) unless
+// the scenario says fall: {stop: false}; then the run goes on to its end.
 #include <atomic>
 #include <filesystem>
 #include <optional>
@@ -67,6 +68,9 @@ struct RunResult {
   bool passive = false;            ///< Scenario::passive(): the energy figures mean conservation
   bool fell = false;
   double fall_time_s = 0.0;        ///< first logged sample that met the fall criteria (NaN: none)
+  /// What met the criteria there, e.g. "hip height 0.58 m < 0.6 m"; empty when it did not fall.
+  std::string fall_reason;
+  bool stopped_at_fall = false;    ///< the run ended at the fall (FallCriteria::stop)
   double energy_initial_J = 0.0;
   double energy_final_J = 0.0;     ///< at the last logged sample
   double energy_max_drift_J = 0.0; ///< max over samples of |E - E0|
@@ -84,6 +88,10 @@ struct RunResult {
   /// off): steps, distance, the paper's first-step torques. Written as summary.json's "walk".
   std::optional<WalkFigures> walk;
 };
+
+/// The fall in one line, said first by the CLI: "FELL at t = 2.73 s (hip height 0.58 m < 0.6 m)",
+/// and when the run stopped there, that it did and how to go on. Empty when it did not fall.
+std::string fall_message(const RunResult& run);
 
 /// Column names of log.csv for a system (see above). Throws InputError on a duplicate name.
 std::vector<std::string> log_columns(const RobotSystem& system);

@@ -19,7 +19,7 @@
 //            friction: {gains: {kp: 8e4, kd: 5e3, ki: 1e5}, coulomb_mu: null}}
 //   events: [{time_s: 1.0, foot: foot_l, contact: off}]
 //   pushes: [{body: torso, point_m: [0, 0.25], force_N: [50, 0], start_s: 1.0, end_s: 1.2}]
-//   fall: {min_hip_height_m: 0.5, max_pitch_rad: 1.0}
+//   fall: {min_hip_height_m: 0.5, max_pitch_rad: 1.0, stop: true}
 //
 // Overrides (`bipedsim run --set key=value`) are applied to the YAML tree before it is read:
 // the key is a dotted path (integrator.dt_s, initial.q.hip_l, servos.joints.ankle_r.gains.kp,
@@ -59,10 +59,13 @@ std::string scenario_text_with_overrides(const std::string& yaml_text,
 /// naming the override. Why: a sweep refuses an unknown --vary key before it runs anything.
 void check_override_key(const Override& override_to_check);
 
-/// When a run counts as fallen (checked at every logged sample; the run goes on regardless).
+/// When a run counts as fallen (checked at every logged sample) and what then happens.
 struct FallCriteria {
   std::optional<double> min_hip_height_m = 0.5;  ///< floating base z below this: fallen
   std::optional<double> max_pitch_rad = 1.0;     ///< |floating base pitch| above this: fallen
+  /// The run ends at the sample that met a criterion (the log, summary and report end there);
+  /// false: it goes on to its end, for whoever wants to watch the fall.
+  bool stop = true;
   /// Coordinates of the floating base (the model's first planar joint); -1 when the model has
   /// none, and then nothing counts as a fall.
   int base_z = -1;

@@ -430,6 +430,7 @@ void read_fall(Scenario& s, const Entries& top, const Reader& r) {
         absent(n) ? std::nullopt : std::optional<double>(r.number(n, "fall.min_hip_height_m"));
   if (const YAML::Node n = find(e, "max_pitch_rad"); n.IsDefined())
     s.fall.max_pitch_rad = r.positive_or_null(n, "fall.max_pitch_rad");
+  if (const YAML::Node n = find(e, "stop"); n.IsDefined()) s.fall.stop = r.boolean(n, "fall.stop");
   for (const Joint& j : s.model->spec().joints) {
     if (j.type != JointType::planar || j.coordinates.size() != 3) continue;
     s.fall.base_z = s.model->coordinate_index(j.coordinates[1]);

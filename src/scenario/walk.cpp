@@ -154,9 +154,6 @@ void WalkMonitor::on_contact_change(const SimState& state) {
           last_step_foot_ = foot;
           figures_.step_times_s.push_back(state.time_s);
           figures_.step_x_m.push_back(x);
-          last_step_x_ = state.q[biped_.base_x];
-          last_step_t_ = state.time_s;
-          stepped_ = true;
         }
       }
       last_touchdown_x_[f] = x;
@@ -179,9 +176,13 @@ void WalkMonitor::on_sample(const SimState& state, const RobotOutputs& out) {
   if (t >= schedule_.first_liftoff_s) {
     if (started_ && std::none_of(in_contact_.begin(), in_contact_.end(), [](bool c) { return c; }))
       figures_.airborne_s += t - previous_t;
-    if (!started_) start_x_ = state.q[biped_.base_x];
+    if (!started_) {
+      start_x_ = state.q[biped_.base_x];
+      start_t_ = t;
+    }
     started_ = true;
     end_x_ = state.q[biped_.base_x];
+    end_t_ = t;
     ++walk_samples_;
     const auto& servos = system_.setup().servos;
     for (std::size_t i = 0; i < servos.size(); ++i) {
@@ -225,8 +226,7 @@ WalkFigures WalkMonitor::finish() const {
     f.tracking_rms_rad[i] =
         walk_samples_ > 0 ? std::sqrt(sum_sq_[i] / static_cast<double>(walk_samples_)) : 0.0;
   if (started_) f.distance_m = end_x_ - start_x_;
-  if (stepped_ && last_step_t_ > schedule_.first_liftoff_s)
-    f.mean_speed_mps = (last_step_x_ - start_x_) / (last_step_t_ - schedule_.first_liftoff_s);
+  if (started_ && end_t_ > start_t_) f.mean_speed_mps = f.distance_m / (end_t_ - start_t_);
   return f;
 }
 

@@ -10,7 +10,7 @@
 //               ahead of where that foot touched down before (by > 1 cm) and of the other foot
 //   distance_m  floating-base x at the end minus at the first liftoff
 //   airborne_s  time with neither foot down after the first liftoff (a walk has none)
-//   mean speed  floating-base x advance from the first liftoff to the last step, over that time
+//   mean speed  distance_m over the same interval's time, so the two agree in sign
 //   ankle peak  over the whole walk, from the first motion (B) to the end, the larger of the two
 //               ankles' peak |torque| averaged over 5 ms: the figure a lower-torque gait lowers
 //   first step  from the first motion of the trajectory (B) to the next liftoff of the other
@@ -102,8 +102,9 @@ class WalkMonitor {
   std::vector<bool> in_contact_;
   std::vector<double> last_touchdown_x_;
   int last_step_foot_ = -1;
-  double start_x_ = 0.0, end_x_ = 0.0, last_step_x_ = 0.0, last_step_t_ = 0.0;
-  bool started_ = false, stepped_ = false;
+  double start_x_ = 0.0, end_x_ = 0.0;  // floating-base x at the first and last walk samples
+  double start_t_ = 0.0, end_t_ = 0.0;
+  bool started_ = false;
   double last_sample_t_;
   std::vector<double> sum_sq_;
   long long walk_samples_ = 0;

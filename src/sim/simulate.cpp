@@ -499,14 +499,13 @@ void check_initial_state(const System& system, const SimState& state) {
 
 // One run of simulate(): the output samples, the last finite state a divergence falls back to,
 // and the two step loops (CVODE's, between output samples; a fixed-step integrator's, step by
-// step). Each loop returns false when the run stopped early (diverged or interrupted).
+// step). Each loop returns false when the run stopped early (diverged, interrupted or stopped).
 class Run {
  public:
   Run(System& system, SimState& state, const SimOptions& options, const LogSink& sink,
-      const EventSink& events, const std::atomic<bool>* interrupt, const LogSink& steps,
-      SimResult& result)
+      const EventSink& events, StopRequest stop, const LogSink& steps, SimResult& result)
       : system_(system), state_(state), options_(options), plan_(result.plan), sink_(sink),
-        steps_(steps), interrupt_(interrupt), result_(result), keeper_(system, result, events),
+        steps_(steps), stop_(stop), result_(result), keeper_(system, result, events),
         t0_(state.time_s), last_good_(state), last_sample_(state) {
     last_sample_.time_s = -std::numeric_limits<double>::infinity();
   }
@@ -536,11 +535,16 @@ class Run {
         when, what, last_good_.time_s);
   }
   // At an output sample just emitted: stop there if asked to.
-  bool interrupted(const SimState& s) {
-    if (interrupt_ == nullptr || !interrupt_->load(std::memory_order_relaxed)) return false;
-    result_.interrupted = true;
+  bool stop_requested(const SimState& s) {
+    const bool interrupt =
+        stop_.interrupt != nullptr && stop_.interrupt->load(std::memory_order_relaxed);
+    const bool stop = stop_.stop != nullptr && *stop_.stop;
+    if (!interrupt && !stop) return false;
+    result_.interrupted = interrupt;
+    result_.stopped = !interrupt;
     result_.end_time_s = s.time_s;
-    result_.message = fmt::format("interrupted at t = {:.6g} s; the log stops there", s.time_s);
+    result_.message = fmt::format("{} at t = {:.6g} s; the log stops there",
+                                  interrupt ? "interrupted" : "stopped as asked", s.time_s);
     return true;
   }
 
@@ -550,7 +554,7 @@ class Run {
   const StepPlan& plan_;
   const LogSink& sink_;
   const LogSink& steps_;
-  const std::atomic<bool>* interrupt_;
+  StopRequest stop_;
   SimResult& result_;
   EventKeeper keeper_;
   const double t0_;  // the start: sample and step times are t0_ + k dt
@@ -623,13 +627,13 @@ bool Run::run_cvode() {
     state_.time_s = t_sample;
     emit(state_);
     last_emitted_ = true;
-    if (k < plan_.steps && interrupted(state_)) return false;
+    if (k < plan_.steps && stop_requested(state_)) return false;
   }
   return true;
 }
 
 // Every grid step's end that is a sample time, and the end of the run, are handed over as they
-// are; samples between them come from the Sampler. The physical check and the interrupt are
+// are; samples between them come from the Sampler. The physical check and the stop request are
 // looked at after each step that handed over a sample.
 bool Run::run_fixed_step() {
   Sampler sampler(t0_, 1.0 / plan_.output_rate_hz, [this](const SimState& s) { emit(s); }, state_);
@@ -668,7 +672,7 @@ bool Run::run_fixed_step() {
     last_emitted_ = on_grid || last;
     if (last_emitted_) emit(state_);
     if (on_grid) sampler.taken();
-    if (sampled && !last && interrupted(state_)) {
+    if (sampled && !last && stop_requested(state_)) {
       if (!last_emitted_) emit(state_);  // the log ends where the state does
       return false;
     }
@@ -680,12 +684,12 @@ bool Run::run_fixed_step() {
 
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
                    const LogSink& sink, const EventSink& events,
-                   const std::atomic<bool>* interrupt, const LogSink& steps) {
+                   StopRequest stop, const LogSink& steps) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimResult result;
   result.plan = plan_steps(options);
   check_initial_state(system, state);
-  Run run(system, state, options, sink, events, interrupt, steps, result);
+  Run run(system, state, options, sink, events, stop, steps, result);
   run.emit(state);
   const bool whole = options.integrator == IntegratorKind::cvode ? run.run_cvode()
                                                                  : run.run_fixed_step();

@@ -79,7 +79,8 @@ StepPlan plan_steps(const SimOptions& options);
 struct SimResult {
   bool completed = false;  ///< reached the end time
   bool diverged = false;   ///< stopped because the state was no longer finite (or CVODE failed)
-  bool interrupted = false;  ///< stopped at an output sample because `interrupt` was set
+  bool interrupted = false;  ///< stopped at an output sample because StopRequest::interrupt was set
+  bool stopped = false;      ///< stopped at an output sample because StopRequest::stop was set
   long long steps = 0;     ///< steps taken (fixed step: grid steps; CVODE: its internal steps)
   long long samples = 0;   ///< states handed to the log sink
   long long guard_events = 0;      ///< guard crossings applied
@@ -105,17 +106,31 @@ struct GuardEvent {
 };
 using EventSink = std::function<void(const GuardEvent&, const SimState&)>;
 
+/// Asks a run to stop at the next output sample. `interrupt` comes from outside the run (a
+/// signal handler, another thread); `stop` from the caller's own sinks, set while handling a
+/// sample (a fall seen in the log sink). Either is looked at after each step that handed over a
+/// sample; both may be null.
+struct StopRequest {
+  const std::atomic<bool>* interrupt = nullptr;
+  const bool* stop = nullptr;
+  StopRequest() = default;
+  // Implicit: a caller with only an interrupt flag passes it as it is.
+  StopRequest(const std::atomic<bool>* interrupt_flag) : interrupt(interrupt_flag) {}  // NOLINT
+  StopRequest(const std::atomic<bool>* interrupt_flag, const bool* stop_flag)
+      : interrupt(interrupt_flag), stop(stop_flag) {}
+};
+
 /// Integrates `system` from `state` (its time_s is the start time) for options.duration_s, in
 /// place. `steps`, when given, receives the state at the end of every step the integration
 /// keeps (fixed step: each grid step's pieces and substeps, a located crossing just before its
 /// event is applied; CVODE: each internal step), in time order: what happens between the
-/// output samples, such as an impact's peak force, is seen there. Returns when done or when q, qd or z holds a NaN or infinity: then the message names
-/// the first bad coordinate and the time, and `state` is the last finite state. When
-/// `interrupt` is given and becomes true (a signal handler sets it), the run stops after the
-/// step that hands over the next output sample, handing over that step's end state too (if it
-/// was not a sample): the log is whole up to where the state stands.
+/// output samples, such as an impact's peak force, is seen there. Returns when done or when q,
+/// qd or z holds a NaN or infinity: then the message names the first bad coordinate and the
+/// time, and `state` is the last finite state. When a flag of `stop` is set, the run stops after
+/// the step that hands over the next output sample, handing over that step's end state too (if
+/// it was not a sample): the log is whole up to where the state stands.
 SimResult simulate(System& system, SimState& state, const SimOptions& options,
-                   const LogSink& sink, const EventSink& events = {},
-                   const std::atomic<bool>* interrupt = nullptr, const LogSink& steps = {});
+                   const LogSink& sink, const EventSink& events = {}, StopRequest stop = {},
+                   const LogSink& steps = {});
 
 }  // namespace bipedsim
