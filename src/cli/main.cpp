@@ -23,6 +23,7 @@
 #include "cli/command_line_help.hpp"
 #include "cli/gait_commands.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/model_warnings.hpp"
 #include "cli/optimize_commands.hpp"
 #include "cli/passive_commands.hpp"
 #include "cli/report_commands.hpp"
@@ -166,6 +167,7 @@ int cmd_run(const RunArgs& args) {
   for (const auto& text : args.sets) overrides.push_back(parse_override(text));
   const Scenario scenario = load_scenario(args.scenario, overrides);
   for (const std::string& note : scenario.notes) fmt::print(stderr, "note: {}\n", note);
+  for (const std::string& warning : scenario.warnings) fmt::print(stderr, "warning: {}\n", warning);
   const std::filesystem::path out =
       args.out.empty() ? std::filesystem::path("results") / scenario.name
                        : std::filesystem::path(args.out);
@@ -241,7 +243,7 @@ VecX parse_vector(const std::string& option, const std::string& text, std::size_
 }
 
 int cmd_dynamics(const DynamicsArgs& args) {
-  const Model model = load_model(args.model);
+  const Model model = load_model_saying_warnings(args.model);
   const int nq = model.nq();
   const auto& names = model.coordinate_names();
   const auto& actuated = model.actuated_coordinates();
@@ -301,7 +303,7 @@ struct ExportArgs {
 };
 
 int cmd_export_mjcf(const ExportArgs& args) {
-  const Model model = load_model(args.model);
+  const Model model = load_model_saying_warnings(args.model);
   const std::string xml = export_mjcf(model);
   if (args.output.empty() || args.output == "-") {
     std::cout << xml;

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "analysis/passive_walker.hpp"
+#include "cli/model_warnings.hpp"
 #include "cli/plot_notes.hpp"
 #include "core/input_error.hpp"
 #include "io/csv.hpp"
@@ -133,7 +134,7 @@ CsvTable eigenvalue_table(const Continuation& c) {
 }
 
 int run_passive(const PassiveArgs& a) {
-  const Model model = load_model(a.model);
+  const Model model = load_model_saying_warnings(a.model);
   const WalkerLegs legs = find_walker_legs(model);
   PassiveWalkOptions o = a.options;
   o.slope_rad = a.slope_rad;

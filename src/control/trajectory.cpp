@@ -13,6 +13,8 @@
 #include <string_view>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "core/input_file.hpp"
 #include "model/model.hpp"
 
@@ -318,7 +320,8 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
 
 class Parser {
  public:
-  Parser(const std::string& file_name, const Model* model) : file_(file_name), model_(model) {}
+  Parser(const std::string& file_name, const Model* model, std::vector<std::string>* warnings)
+      : file_(file_name), model_(model), warnings_(warnings) {}
 
   Trajectory parse(const std::string& text, std::optional<Interpolation> interpolation) {
     std::string_view rest(text);
@@ -359,6 +362,8 @@ class Parser {
         for (double& angle : column) angle = angle * std::numbers::pi / 180.0;
       }
     }
+    if (model_ != nullptr && warnings_ != nullptr)
+      for (std::size_t c = 0; c < joints_.size(); ++c) check_range(c);
     const Interpolation chosen =
         interpolation ? *interpolation : file_interpolation_.value_or(Interpolation::linear);
     return Trajectory::from_columns(joints_, std::move(time_s_), std::move(angles_), chosen);
@@ -489,6 +494,7 @@ class Parser {
       angles_[c].push_back(number(fields[c + 1], joints_[c], angle_kind, line_number));
     }
     time_s_.push_back(time);
+    row_lines_.push_back(line_number);
     previous_time_text_ = std::string(fields[0].text);
     previous_time_line_ = line_number;
   }
@@ -517,8 +523,42 @@ class Parser {
 
   std::string header_text() const { return time_name_ + "," + join(joints_, ","); }
 
+  // A warning for column c (angles in radians by now) when an angle is more than a full turn
+  // (degrees without `# units: deg`?) or outside its joint's limits_rad, at the first such row.
+  void check_range(std::size_t c) {
+    const std::vector<double>& angles = angles_[c];
+    const Joint& joint = model_->spec().joints[model_->joint_index(joints_[c])];
+    const auto outside = [&](double a) {
+      return joint.limits && (a < joint.limits->lower_rad || a > joint.limits->upper_rad);
+    };
+    std::size_t first = angles.size(), count = 0;
+    bool beyond_turn = false, fits_as_degrees = true;
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+      const bool turn = std::abs(angles[i]) > 2.0 * std::numbers::pi;
+      if (outside(angles[i] * std::numbers::pi / 180.0)) fits_as_degrees = false;
+      if (!turn && !outside(angles[i])) continue;
+      beyond_turn = beyond_turn || turn;
+      if (first == angles.size()) first = i;
+      ++count;
+    }
+    if (count == 0) return;
+    const double angle = angles[first];
+    std::string what =
+        joint.limits ? fmt::format("outside joint '{}''s range [{:g}, {:g}] rad (limits_rad, {}:{})",
+                                   joint.name, joint.limits->lower_rad, joint.limits->upper_rad,
+                                   joint.where.file, joint.where.line)
+                     : "more than a full turn (2 pi rad)";
+    if (!degrees_ && (beyond_turn || fits_as_degrees))
+      what += ": looks like degrees: add `# units: deg`";
+    warnings_->push_back(located_message(
+        SourceLocation{file_, row_lines_[first], 0},
+        fmt::format("column '{}': {:.4g} rad is {} ({} of {} rows)", joints_[c], angle, what,
+                    count, angles.size())));
+  }
+
   std::string file_;
   const Model* model_;
+  std::vector<std::string>* warnings_;
   int header_line_ = 0;
   int units_line_ = 0;
   int interpolation_line_ = 0;
@@ -527,6 +567,7 @@ class Parser {
   std::string time_name_;
   std::vector<std::string> joints_;
   std::vector<double> time_s_;
+  std::vector<int> row_lines_;  // the file's line of each row
   std::vector<std::vector<double>> angles_;
   std::string previous_time_text_;
   int previous_time_line_ = 0;
@@ -535,16 +576,17 @@ class Parser {
 }  // namespace
 
 Trajectory parse_trajectory(const std::string& text, const std::string& file_name,
-                            std::optional<Interpolation> interpolation, const Model* model) {
-  return Parser(file_name, model).parse(text, interpolation);
+                            std::optional<Interpolation> interpolation, const Model* model,
+                            std::vector<std::string>* warnings) {
+  return Parser(file_name, model, warnings).parse(text, interpolation);
 }
 
 Trajectory load_trajectory(const std::string& path, std::optional<Interpolation> interpolation,
-                           const Model* model) {
+                           const Model* model, std::vector<std::string>* warnings) {
   return parse_trajectory(read_input_file(path, "trajectory file",
                                           "a readable CSV file 'time,<joint>,<joint>,...'",
                                           kMaxCsvFileBytes),
-                          path, interpolation, model);
+                          path, interpolation, model, warnings);
 }
 
 }  // namespace bipedsim

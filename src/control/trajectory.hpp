@@ -102,15 +102,20 @@ inline constexpr std::size_t kMaxTrajectoryRows = 1'000'000;
 
 /// Parses trajectory text (the CSV format of docs/trajectory_format.md); `file_name` is used in
 /// messages. `interpolation` overrides the file's `# interpolation:` comment (default linear).
-/// If `model` is given, every joint column must name an actuated joint of the model.
+/// If `model` is given, every joint column must name an actuated joint of the model, and when
+/// `warnings` is given too it receives a "file:line: ..." line for each column with an angle
+/// outside its joint's limits_rad or beyond a full turn (2 pi: degrees without `# units: deg`?),
+/// at the first such row.
 /// Throws InputError "file:line:column: what is wrong, what was expected".
 Trajectory parse_trajectory(const std::string& text, const std::string& file_name,
                             std::optional<Interpolation> interpolation = std::nullopt,
-                            const Model* model = nullptr);
+                            const Model* model = nullptr,
+                            std::vector<std::string>* warnings = nullptr);
 
 /// Reads a trajectory file; see parse_trajectory. Throws InputError if it cannot be read.
 Trajectory load_trajectory(const std::string& path,
                            std::optional<Interpolation> interpolation = std::nullopt,
-                           const Model* model = nullptr);
+                           const Model* model = nullptr,
+                           std::vector<std::string>* warnings = nullptr);
 
 }  // namespace bipedsim

@@ -1,8 +1,8 @@
 #include "core/input_error.hpp"
 
 namespace bipedsim {
-namespace {
-std::string format_location(const SourceLocation& where, const std::string& message) {
+
+std::string located_message(const SourceLocation& where, const std::string& message) {
   std::string text;
   if (!where.file.empty()) text += where.file + ":";
   if (where.line > 0) text += std::to_string(where.line) + ":";
@@ -10,9 +10,8 @@ std::string format_location(const SourceLocation& where, const std::string& mess
   if (!text.empty()) text += " ";
   return text + message;
 }
-}  // namespace
 
 InputError::InputError(const SourceLocation& where, const std::string& message)
-    : std::runtime_error(format_location(where, message)), where_(where), message_(message) {}
+    : std::runtime_error(located_message(where, message)), where_(where), message_(message) {}
 
 }  // namespace bipedsim

@@ -12,6 +12,10 @@ struct SourceLocation {
   int column = 0;
 };
 
+/// "file:line:column: message", with the parts of `where` that are known: how an InputError
+/// reads, and how a warning about an input names its place.
+std::string located_message(const SourceLocation& where, const std::string& message);
+
 /// Thrown for every bad input (model, scenario, trajectory, command-line value). The CLI maps it to
 /// exit code 2. what() reads "file:line:column: message" (the parts that are known).
 class InputError : public std::runtime_error {

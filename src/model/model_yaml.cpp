@@ -22,6 +22,7 @@
 #include "core/closest_name.hpp"
 #include "core/input_file.hpp"
 #include "model/model.hpp"
+#include "model/plausibility.hpp"
 
 namespace bipedsim {
 namespace {
@@ -288,8 +289,16 @@ Body parse_body(const Reader& reader, const YAML::Node& node, std::size_t index)
   body.name = map.required_name("name");
   body.mass_kg = map.required_number("mass_kg");
   body.com_m = map.required_vec2("com_m");
-  body.inertia_kgm2 = map.required_number("inertia_kgm2");
+  const Entry inertia = map.require("inertia_kgm2");
   if (const auto shape = map.find("shape")) body.shape = parse_shape(map, *shape);
+  if (inertia.value.IsScalar() && inertia.value.Scalar() == "from_shape") {
+    if (body.shape.kind == Shape::Kind::none)
+      map.fail_value(inertia, "'inertia_kgm2: from_shape' needs the body's 'shape' (the mass "
+                              "spread uniformly over it); give a shape or a number");
+    body.inertia_kgm2 = uniform_inertia_kgm2(body.shape, body.mass_kg, body.com_m);
+  } else {
+    body.inertia_kgm2 = map.number(inertia);
+  }
   return body;
 }
 

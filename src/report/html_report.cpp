@@ -77,6 +77,20 @@ std::string run_section(const Json& summary) {
   return h;
 }
 
+// What the reader noted and warned of (summary.json's "notes"), when it did.
+std::string notes_section(const Json& summary) {
+  if (!summary.contains("notes") || !summary["notes"].is_array() || summary["notes"].empty())
+    return {};
+  std::string h = "<h2>Notes and warnings</h2>\n<ul>\n";
+  for (const Json& note : summary["notes"]) {
+    if (!note.is_string()) continue;
+    const std::string text = note.get<std::string>();
+    const bool warning = text.starts_with("warning: ");
+    h += std::string("<li") + (warning ? " class=\"bad\"" : "") + ">" + xml_escape(text) + "</li>\n";
+  }
+  return h + "</ul>\n";
+}
+
 // The walk (summary.json's "walk"), and the paper's figures of the first step beside ours.
 std::string walk_section(const Json& walk) {
   std::string h = "<h2>Walk</h2>\n<table>\n";
@@ -184,6 +198,7 @@ std::string report_html(const Json& summary, const ReportContents& contents) {
   h += "<p class=\"note\">model " + xml_escape(text(summary, "model")) +
        " &middot; scenario file " + xml_escape(text(summary, "scenario_file")) + "</p>\n";
   h += run_section(summary);
+  h += notes_section(summary);
   if (summary.contains("walk") && summary["walk"].is_object()) h += walk_section(summary["walk"]);
   h += joints_and_feet_section(summary);
   h += pictures_section(contents);

@@ -88,6 +88,7 @@ void add_inputs(Json& summary, const Scenario& scenario, const std::vector<Overr
   summary["overrides"] = sets;
   Json notes = Json::array();
   for (const std::string& n : scenario.notes) notes.push_back(n);
+  for (const std::string& w : scenario.warnings) notes.push_back("warning: " + w);
   summary["notes"] = notes;
 }
 

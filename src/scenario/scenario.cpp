@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "model/plausibility.hpp"
+
 #include "core/input_file.hpp"
 #include "scenario/scenario_reader.hpp"
 
@@ -45,6 +47,7 @@ void read_model(Scenario& s, const Entries& top, const YAML::Node& model_node, c
            fmt::format("model file '{}' not found (looked for {})", model_text,
                        s.model_path.string()));
   Model model = load_model(s.model_path.string());
+  for (std::string& w : plausibility_warnings(model.spec())) s.warnings.push_back(std::move(w));
   if (const YAML::Node g = find(top, "gravity_mps2"); g.IsDefined()) {
     ModelSpec spec = model.spec();
     spec.gravity_mps2 = r.number(g, "gravity_mps2");

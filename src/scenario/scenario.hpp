@@ -97,6 +97,9 @@ struct Scenario {
   SimState initial;
   /// Things the reader ignored or adjusted that a person should know (printed by the CLI).
   std::vector<std::string> notes;
+  /// What looks wrong though it is valid, "file:line: ..." (model/plausibility.hpp, the
+  /// trajectory's ranges): printed by the CLI, and in summary.json's notes as "warning: ...".
+  std::vector<std::string> warnings;
 
   /// No servos, no ground contact, no pushes: only then is total energy conserved.
   bool passive() const;

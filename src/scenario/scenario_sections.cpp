@@ -204,7 +204,8 @@ void read_trajectory(Scenario& s, const Entries& top, const Reader& r) {
       r.fail(n, "trajectory.interpolation", err.message());
     }
   }
-  s.setup.trajectory = load_trajectory(s.trajectory_path.string(), interpolation, s.model.get());
+  s.setup.trajectory =
+      load_trajectory(s.trajectory_path.string(), interpolation, s.model.get(), &s.warnings);
 }
 
 void read_servos(Scenario& s, const Entries& top, const Reader& r) {
@@ -262,7 +263,13 @@ void read_servos(Scenario& s, const Entries& top, const Reader& r) {
   for (const std::string& name : actuated) {
     if (!joint_enabled[name]) continue;
     JointServo servo = per_joint[name];
-    if (s.setup.trajectory) servo.trajectory_column = s.setup.trajectory->column(name);
+    if (s.setup.trajectory) {
+      servo.trajectory_column = s.setup.trajectory->column(name);
+      if (servo.trajectory_column < 0)
+        s.notes.push_back(fmt::format(
+            "joint '{}' has no column in {}: its servo holds it at {:g} rad (servos.joints.{}.hold_rad)",
+            name, s.trajectory_path.filename().string(), servo.hold_angle_rad, name));
+    }
     s.setup.servos.push_back(servo);
   }
   if (s.setup.trajectory) {
