@@ -344,7 +344,7 @@ TEST(Cli, GaitBadParametersExit2) {
   const fs::path dir = temp_dir("gait_bad");
   const Outcome o = run("gait_bad", "gait -o '" + dir.string() + "' --step-time=-0.4");
   EXPECT_EQ(o.exit_code, 2) << o.out << o.err;
-  EXPECT_NE(o.err.find("step_time_s must be a positive number"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("--step-time must be a positive number"), std::string::npos) << o.err;
   const std::string pendulum = (kRoot / "examples" / "models" / "triple_pendulum.yaml").string();
   const Outcome m = run("gait_model", "gait -o '" + dir.string() + "' --model '" + pendulum + "'");
   EXPECT_EQ(m.exit_code, 2) << m.out << m.err;

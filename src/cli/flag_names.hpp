@@ -14,7 +14,13 @@ namespace bipedsim {
 /// is left as it is.
 InputError with_flag_name(const InputError& e);
 
-/// `action`, with every InputError it throws rethrown by with_flag_name.
-std::function<int()> speaking_flags(std::function<int()> action);
+/// with_flag_name, and the fields of the table that the message names (those with an
+/// underscore: "step_length_m", never a plain word) said as their flags too; for a command whose
+/// every field is a flag of its own (gait: "a smaller step_length_m" -> "a smaller --step-length").
+InputError with_flag_names(const InputError& e);
+
+/// `action`, with every InputError it throws rethrown by with_flag_name (in_messages: by
+/// with_flag_names).
+std::function<int()> speaking_flags(std::function<int()> action, bool in_messages = false);
 
 }  // namespace bipedsim

@@ -8,6 +8,7 @@
 
 #include "analysis/gait.hpp"
 #include "cli/examples_folder.hpp"
+#include "cli/flag_names.hpp"
 #include "core/input_error.hpp"
 #include "model/model.hpp"
 #include "report/results_folder.hpp"
@@ -121,7 +122,10 @@ void register_gait_command(CLI::App& app, std::function<void(std::function<int()
       "Every other parameter (GaitParameters in src/analysis/gait.hpp) keeps its default; the\n"
       "CSV's comment block lists them all. Edit the CSV freely: the scenario only names it.\n"
       "docs/walking.md explains the plan and how the defaults were found.");
-  cmd->callback([args, set_action] { set_action([args] { return cmd_gait(*args); }); });
+  // The planner's messages name its parameters (step_length_m): said as their flags.
+  cmd->callback([args, set_action] {
+    set_action(speaking_flags([args] { return cmd_gait(*args); }, true));
+  });
 }
 
 }  // namespace bipedsim
