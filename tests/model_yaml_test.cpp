@@ -205,7 +205,11 @@ TEST(PaperBipedFile, EqualsTheModelBuiltInCode) {
     EXPECT_EQ(x.child, y.child);
     EXPECT_LT((x.origin_m - y.origin_m).norm(), 1e-12);
     EXPECT_DOUBLE_EQ(x.origin_pitch_rad, y.origin_pitch_rad);
-    EXPECT_EQ(x.limits.has_value(), y.limits.has_value());
+    ASSERT_EQ(x.limits.has_value(), y.limits.has_value());
+    if (x.limits) {
+      EXPECT_EQ(x.limits->lower_rad, y.limits->lower_rad);
+      EXPECT_EQ(x.limits->upper_rad, y.limits->upper_rad);
+    }
     EXPECT_EQ(x.coordinates, y.coordinates);
     EXPECT_EQ(x.actuated, y.actuated);
   }

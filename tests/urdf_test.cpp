@@ -168,7 +168,11 @@ TEST(UrdfExport, UrdfdomReadsThePaperBipedsTreeAndNumbers) {
   EXPECT_EQ(links.size(), 15u);
   const auto knee = urdf->getJoint("knee_l");
   ASSERT_NE(knee, nullptr);
-  EXPECT_EQ(knee->type, urdf::Joint::CONTINUOUS);
+  // A joint with limits_rad is a revolute joint with its range (without: continuous).
+  EXPECT_EQ(knee->type, urdf::Joint::REVOLUTE);
+  ASSERT_NE(knee->limits, nullptr);
+  EXPECT_EQ(knee->limits->lower, -0.05);
+  EXPECT_EQ(knee->limits->upper, 2.4);
   EXPECT_EQ(knee->parent_link_name, "thigh_l");
   EXPECT_DOUBLE_EQ(knee->parent_to_joint_origin_transform.position.z, -0.4);
   EXPECT_DOUBLE_EQ(knee->axis.y, 1.0);

@@ -18,6 +18,8 @@
 # q = [x_hip, z_hip, pitch, hip_l, knee_l, ankle_l, hip_r, knee_r, ankle_r]  (nq = 9)
 # Inertias are about the centre of mass, slender links m*L^2/12, the foot a 0.25 x 0.05 box
 # m*(a^2+b^2)/12, written to full double precision. Total mass 37 kg, height 1.45 m.
+# Joint ranges (limits_rad) are a human's, a little wider; bipedsim gait refuses a plan outside
+# them (docs/paper_biped.md, "Joint ranges", gives the reason for each number).
 name: paper_biped
 gravity_mps2: 9.81
 
@@ -78,30 +80,36 @@ joints:
     type: revolute
     parent: pelvis
     child: thigh_l
+    limits_rad: [-2.0, 0.5]       # flexion (leg forward) 115 deg, extension 29 deg
   - name: knee_l                  # at the thigh bottom
     type: revolute
     parent: thigh_l
     child: calf_l
     origin_m: [0, -0.4]
+    limits_rad: [-0.05, 2.4]      # 3 deg past straight, flexion 137 deg
   - name: ankle_l                 # at the calf bottom
     type: revolute
     parent: calf_l
     child: foot_l
     origin_m: [0, -0.4]
+    limits_rad: [-0.6, 0.9]       # dorsiflexion (toe up) 34 deg, plantarflexion 52 deg
   - name: hip_r
     type: revolute
     parent: pelvis
     child: thigh_r
+    limits_rad: [-2.0, 0.5]
   - name: knee_r
     type: revolute
     parent: thigh_r
     child: calf_r
     origin_m: [0, -0.4]
+    limits_rad: [-0.05, 2.4]
   - name: ankle_r
     type: revolute
     parent: calf_r
     child: foot_r
     origin_m: [0, -0.4]
+    limits_rad: [-0.6, 0.9]
 
 # Three contact points per foot on the sole (z = -0.05 below the ankle); the paper's friction
 # acts at the centre point only.

@@ -306,9 +306,10 @@ Model paper_biped() {
       .weld("torso_weld", "pelvis", "torso", {0.0, 0.10});
   for (const char* side : {"l", "r"}) {
     const std::string s = side;
-    b.revolute("hip_" + s, "pelvis", "thigh_" + s, {0.0, 0.0})
-        .revolute("knee_" + s, "thigh_" + s, "calf_" + s, {0.0, -leg})
-        .revolute("ankle_" + s, "calf_" + s, "foot_" + s, {0.0, -leg});
+    // The joint ranges of examples/models/paper_biped.yaml (docs/paper_biped.md).
+    b.revolute("hip_" + s, "pelvis", "thigh_" + s, {0.0, 0.0}, JointLimits{-2.0, 0.5})
+        .revolute("knee_" + s, "thigh_" + s, "calf_" + s, {0.0, -leg}, JointLimits{-0.05, 2.4})
+        .revolute("ankle_" + s, "calf_" + s, "foot_" + s, {0.0, -leg}, JointLimits{-0.6, 0.9});
   }
   for (const char* side : {"l", "r"}) {
     const std::string s = side;

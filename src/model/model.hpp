@@ -57,7 +57,8 @@ struct Joint {
   std::string child;
   Vec2 origin_m = Vec2::Zero();
   double origin_pitch_rad = 0.0;
-  std::optional<JointLimits> limits;  ///< revolute only; informational for the dynamics
+  std::optional<JointLimits> limits;  ///< revolute only; the dynamics ignore it, the gait
+                                      ///< planner refuses a plan outside it
   /// Names of this joint's generalized coordinates: revolute one (default: the joint's name),
   /// planar three (default: <name>_x, <name>_z, <name>_pitch), weld none.
   std::vector<std::string> coordinates;
