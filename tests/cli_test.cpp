@@ -352,6 +352,43 @@ TEST(Cli, GaitBadParametersExit2) {
   EXPECT_FALSE(fs::exists(dir / (dir.filename().string() + ".yaml")));
 }
 
+// Issue 22, part 3: a plan the robot cannot follow exits 2 and writes nothing, its message naming
+// the flag, the joint or foot, the keyframe and what would fit; a plan it can follow is written.
+TEST(Cli, GaitRefusesWhatTheRobotCannotDo) {
+  const fs::path dir = temp_dir("gait_refusals");
+  const std::string out = " -o '" + dir.string() + "'";
+  const std::string short_legs =
+      (kRoot / "tests" / "data" / "models" / "short_legs_biped.yaml").string();
+  auto refused = [&](const std::string& name, const std::string& args,
+                     const std::vector<std::string>& says) {
+    const Outcome o = run(name, "gait" + out + " " + args);
+    EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.out << o.err;
+    for (const std::string& s : says)
+      EXPECT_NE(o.err.find(s), std::string::npos) << s << "\n" << o.err;
+    EXPECT_LE(std::count(o.err.begin(), o.err.end(), '\n'), 3) << o.err;  // one to three lines
+    EXPECT_FALSE(fs::exists(dir / (dir.filename().string() + ".csv"))) << args;
+  };
+  // The issue's step on 0.6 m legs: the joints past their ranges, the knees among them.
+  refused("gait_refusals_joint", "--model '" + short_legs + "' --step-length 0.6",
+          {"error: --step-length 0.6: hip_r would turn to 1.392 rad at F, the swing of step 2",
+           "above its limits_rad [-2, 0.5] (", "short_legs_biped.yaml:78)", "knee_l at 2.758 rad",
+           "a smaller --step-length would ease it; --step-length 0.", " fits"});
+  refused("gait_refusals_reach", "--model '" + short_legs + "' --step-length 0.7",
+          {"error: --step-length 0.7: at F, the swing of step 2 (foot_r)",
+           "beyond the leg's reach of 0.600 m", "\n  --step-length 0.", " reaches"});
+  refused("gait_refusals_ground", "--landing-height -0.03",
+          {"error: --landing-height -0.03: the lowest contact point of foot_l would be 29.5 mm "
+           "below the ground at C, the swing of step 1 (foot_l)",
+           "(--compression and 1 mm)", "a larger --landing-height would ease it"});
+  refused("gait_refusals_paper", "--step-length 0.4",
+          {"error: --step-length 0.4: hip_", "above its limits_rad [-2, 0.5]",
+           "--step-length 0.385 fits"});
+  // What fits is accepted.
+  const Outcome ok = run("gait_refusals_ok", "gait" + out + " --step-length 0.385");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  EXPECT_TRUE(fs::exists(dir / (dir.filename().string() + ".csv")));
+}
+
 TEST(Cli, GaitNamesThePlanAfterItsFolderAndKeepsAnEarlierOne) {
   // issue 22, part 6: without --name the plan (its files, its scenario's name and so its
   // results folder) is named after the output folder; an earlier plan there is not overwritten

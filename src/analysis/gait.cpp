@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "analysis/gait_checks.hpp"
 #include "contact/ground_contact.hpp"
 #include "dynamics/dynamics.hpp"
 #include "scenario/walk.hpp"
@@ -102,9 +103,10 @@ class LegSolver {
   }
 
   /// Solves the leg's three angles so its ankle is at `ankle` and its foot `roll_rad` from the
-  /// flat angle (heel up), for the base at (x, z, pitch). `angles` holds the guess and receives the solution. A target
-  /// farther than max_reach_m is pulled toward the hip to it. Throws InputError if it fails.
-  void solve(const LegKinematics& leg, double x, double z, double pitch, Vec2 ankle,
+  /// flat angle (heel up), for the base at (x, z, pitch). `angles` holds the guess and receives
+  /// the solution. A target farther than max_reach_m (by rounding: the plan keeps it within) is
+  /// pulled toward the hip to it. False when Newton finds no solution.
+  bool solve(const LegKinematics& leg, double x, double z, double pitch, Vec2 ankle,
              double roll_rad, double max_reach_m, Eigen::Vector3d& angles) {
     const Vec2 hip = hip_joint(leg, x, z, pitch);
     const Vec2 d = ankle - hip;
@@ -128,7 +130,7 @@ class LegSolver {
       const Eigen::Vector3d r = residual(a);
       if (r.norm() < 1e-12) {
         angles = a;
-        return;
+        return true;
       }
       Eigen::Matrix3d jac;
       const double h = 1e-7;
@@ -146,11 +148,9 @@ class LegSolver {
     }
     if (residual(a).norm() < 1e-9) {
       angles = a;
-      return;
+      return true;
     }
-    throw InputError(fmt::format("gait: inverse kinematics of the leg '{}' failed at ankle "
-                                 "({:.4f}, {:.4f}) m, hip ({:.4f}, {:.4f}) m",
-                                 leg.hip, ankle.x(), ankle.y(), x, z));
+    return false;
   }
 
  private:
@@ -499,34 +499,66 @@ std::vector<double> keyframe_times(const WalkPlan& plan, const GaitParameters& p
   return times;
 }
 
+// A leg's reach at `time_s`: hip joint to ankle with the knee at min_knee_rad, itself reached
+// over the shift so the knees bend smoothly from the straight stand.
+double leg_reach(BipedKinematics& biped, const WalkPlan& plan, const GaitParameters& p,
+                 const LegKinematics& leg, double time_s) {
+  if (time_s - plan.t_stand_s >= p.shift_time_s) return leg.reach_m;
+  return biped.solver.reach(leg, p.min_knee_rad * ramp_in(plan, p, time_s));
+}
+
+// How far a foot target's ankle is ahead of its leg's hip joint along x, for the base at x, pitch.
+double ankle_ahead_of_hip(const LegKinematics& leg, const FootTarget& target, double x,
+                          double pitch) {
+  return ankle_target(leg, target).x() - (x + (rotation_y(pitch) * leg.hip_offset).x());
+}
+
+std::vector<std::string> foot_names(const BipedKinematics& biped) {
+  std::vector<std::string> names;
+  for (const auto& foot : biped.layout.feet) names.push_back(foot.name);
+  return names;
+}
+
+// The keyframe after the stand at which a foot's ankle is farthest beyond its leg's reach ahead
+// of or behind its hip joint (no hip height reaches it; the earliest within 1 µm), or none.
+std::optional<ReachShortfall> worst_shortfall(BipedKinematics& biped, const WalkPlan& plan,
+                                              const GaitParameters& p,
+                                              const std::vector<double>& times) {
+  std::optional<ReachShortfall> worst;
+  for (double time_s : times) {
+    if (time_s <= plan.t_stand_s + 1e-12) continue;  // standing straight on zero angles
+    const double x = plan.hip(time_s);
+    const double pitch = torso_pitch(plan, p, time_s);
+    for (int f = 0; f < 2; ++f) {
+      const LegKinematics& leg = biped.legs[f];
+      const double reach = leg_reach(biped, plan, p, leg, time_s);
+      const double ahead = ankle_ahead_of_hip(leg, foot_target(plan, p, f, time_s), x, pitch);
+      if (std::abs(ahead) >= reach &&
+          (!worst || std::abs(ahead) - reach > std::abs(worst->distance_m) - worst->reach_m + 1e-6))
+        worst = ReachShortfall{time_s, "", biped.layout.feet[f].name, leg.hip, ahead, reach};
+    }
+  }
+  if (worst)
+    worst->keyframe = keyframe_name(plan.steps, foot_names(biped), plan.t_stand_s, worst->time_s);
+  return worst;
+}
+
 // The hip height at `time_s` for the base at x and pitch: the walking height ramped in, lowered
-// where a leg would be straighter than min_knee_rad (the reach cap, itself reached over the
-// shift so the knees bend smoothly from the straight stand). The swing foot counts too, so the
-// height stays continuous when a foot lifts off or lands; it binds only near the ground.
-// reach_of receives the reach each leg's solve may use. Throws InputError for a planted foot
-// beyond its leg's reach.
+// where a leg would be straighter than min_knee_rad (the reach cap, ramped in over the shift,
+// leg_reach). The swing foot counts too, so the height stays continuous when a foot lifts off or
+// lands; it binds only near the ground. reach_of receives the reach each leg's solve may use.
+// A foot beyond its reach along x is left out: worst_shortfall has refused the plan.
 double capped_hip_height(BipedKinematics& biped, const WalkPlan& plan, const GaitParameters& p,
                          double time_s, double x, double pitch,
                          const std::array<FootTarget, 2>& target, std::array<double, 2>& reach_of) {
   double z = plan.z_stand_m + (plan.z_walk_m - plan.z_stand_m) * ramp_in(plan, p, time_s);
-  const double reach_scale = std::min(1.0, (time_s - plan.t_stand_s) / p.shift_time_s);
   for (int f = 0; f < 2; ++f) {
     const LegKinematics& leg = biped.legs[f];
-    reach_of[f] = leg.reach_m;
-    const double reach =
-        reach_scale < 1.0 ? biped.solver.reach(leg, p.min_knee_rad * ramp_in(plan, p, time_s))
-                          : leg.reach_m;
-    const Vec2 off = rotation_y(pitch) * leg.hip_offset;
-    const Vec2 ankle = ankle_target(leg, target[f]);
-    const double dx = x + off.x() - ankle.x();
-    if (!target[f].planted && std::abs(dx) >= reach) continue;  // the IK pulls it in
-    if (std::abs(dx) >= reach)
-      throw InputError(fmt::format(
-          "gait: at t = {:.3f} s the {} foot is {:.3f} m from the hip, beyond the leg's "
-          "reach {:.3f} m (step_length_m or hip offsets too large)",
-          time_s, biped.layout.feet[f].name, std::abs(dx), reach));
-    reach_of[f] = reach;
-    z = std::min(z, ankle.y() - off.y() + std::sqrt(reach * reach - dx * dx));
+    const double reach = reach_of[f] = leg_reach(biped, plan, p, leg, time_s);
+    const double dx = ankle_ahead_of_hip(leg, target[f], x, pitch);
+    if (std::abs(dx) >= reach) continue;
+    const double off_z = (rotation_y(pitch) * leg.hip_offset).y();
+    z = std::min(z, ankle_target(leg, target[f]).y() - off_z + std::sqrt(reach * reach - dx * dx));
   }
   return z;
 }
@@ -553,8 +585,15 @@ VecX keyframe_pose(BipedKinematics& biped, const WalkPlan& plan, const GaitParam
   q[base.base_pitch] = pitch;
   for (int f = 0; f < 2; ++f) {
     const LegKinematics& leg = biped.legs[f];
-    biped.solver.solve(leg, x, z, pitch, ankle_target(leg, target[f]), target[f].roll_rad,
-                       reach_of[f], angles[f]);
+    const Vec2 ankle = ankle_target(leg, target[f]);
+    if (!biped.solver.solve(leg, x, z, pitch, ankle, target[f].roll_rad, reach_of[f], angles[f]))
+      throw InputError(
+          SourceLocation{fmt::format("step_length_m {}", p.step_length_m)},
+          fmt::format("at {} the leg of {} ({}) finds no angles that put its ankle at ({:.4f}, "
+                      "{:.4f}) m, {:.4f} m from its hip joint (its reach: {:.4f} m)",
+                      keyframe_name(plan.steps, foot_names(biped), plan.t_stand_s, time_s),
+                      biped.layout.feet[f].name, leg.hip, ankle.x(), ankle.y(),
+                      (ankle - biped.solver.hip_joint(leg, x, z, pitch)).norm(), reach_of[f]));
     q[leg.hip_q] = angles[f][0];
     q[leg.knee_q] = angles[f][1];
     q[leg.ankle_q] = angles[f][2];
@@ -637,13 +676,14 @@ Gait assemble_gait(const BipedKinematics& biped, const WalkPlan& plan, const Gai
   gait.initial_q[biped.base.base_x] = plan.x_start_m;
   gait.initial_q[biped.base.base_z] = plan.z_stand_m + p.drop_height_m;
   gait.steps = plan.steps;
+  gait.stand_end_s = plan.t_stand_s;
   gait.walk_start_s = plan.steps.front().liftoff_s;
   gait.walk_end_s = plan.t_end_s;
   gait.duration_s = plan.t_end_s + p.settle_time_s;
   gait.base_x = biped.base.base_x;
   gait.base_z = biped.base.base_z;
   gait.base_pitch = biped.base.base_pitch;
-  for (const auto& foot : biped.layout.feet) gait.foot_names.push_back(foot.name);
+  gait.foot_names = foot_names(biped);
   gait.events = step_signal_events(plan.steps, p);
   gait.legs = gait_legs(biped.legs, joints);
   return gait;
@@ -653,13 +693,27 @@ Gait assemble_gait(const BipedKinematics& biped, const WalkPlan& plan, const Gai
 
 // -----------------------------------------------------------------------------------------------
 
-Gait make_gait(const Model& model, const GaitParameters& p) {
+Gait plan_gait(const Model& model, const GaitParameters& p) {
   validate(p, model.gravity_mps2());
   BipedKinematics biped(model, p.min_knee_rad);
   const WalkPlan plan = plan_walk(biped, p);
   const std::vector<double> times = keyframe_times(plan, p);
+  if (const auto shortfall = worst_shortfall(biped, plan, p, times))
+    refuse_reach(model, p, *shortfall);
   std::vector<VecX> planned = solve_keyframes(biped, plan, p, times);
   return assemble_gait(biped, plan, p, times, std::move(planned));
+}
+
+std::optional<ReachShortfall> reach_shortfall(const Model& model, const GaitParameters& p) {
+  BipedKinematics biped(model, p.min_knee_rad);
+  const WalkPlan plan = plan_walk(biped, p);
+  return worst_shortfall(biped, plan, p, keyframe_times(plan, p));
+}
+
+Gait make_gait(const Model& model, const GaitParameters& p) {
+  Gait gait = plan_gait(model, p);
+  refuse_infeasible(model, gait);
+  return gait;
 }
 
 }  // namespace bipedsim

@@ -122,6 +122,7 @@ struct Gait {
   std::vector<VecX> planned_q;              ///< full planned q at each keyframe (base included)
   VecX initial_q;                           ///< the drop pose: hip drop_height_m above standing
   std::vector<GaitStep> steps;
+  double stand_end_s = 0.0;   ///< the end of the stand (the paper's B): the crouch and lean start
   double walk_start_s = 0.0;  ///< the first liftoff
   double walk_end_s = 0.0;    ///< the end of the trajectory
   std::vector<std::string> foot_names;  ///< by foot index
@@ -135,7 +136,10 @@ struct Gait {
 };
 
 /// Plans the walk on the model's kinematics. Throws InputError for bad parameters, a model of
-/// another topology, or feet the legs cannot reach.
+/// another topology, and for a plan the robot cannot follow (src/analysis/gait_checks.hpp): a
+/// foot its leg cannot reach, a joint past the model's limits_rad, a foot through the ground.
+/// Such a refusal is located at the parameter that drives it (SourceLocation "step_length_m
+/// 0.6"), and names the keyframe (the paper's phases, docs/walking.md) and what would fit.
 Gait make_gait(const Model& model, const GaitParameters& p = {});
 
 /// Writes the trajectory as a CSV file (docs/trajectory_format.md): a comment block with the
