@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +84,58 @@ TEST(TuneCli, AutoFindsAndVerifiesOrSaysNoGainsFound) {
   const Outcome n = run("impossible", "tune servo --auto --max-settling 0.001 --max-evals 20 --duration 3");
   EXPECT_EQ(n.exit_code, 3) << n.err;
   EXPECT_NE(n.out.find("no gains found"), std::string::npos) << n.out;
+}
+
+// The gains --auto prints are the gains it simulated: run again from the printed text they give
+// the same response. Its --margin report (JSON and text) holds over the 8 corners; a margin no
+// gains can meet is exit 3 naming the requirement missed and the corner where.
+TEST(TuneCli, AutoPrintsTheGainsItSimulatedAndTheirMargin) {
+  const std::string req = "--max-overshoot 2 --max-settling 1.0 --duration 5 --max-evals 60";
+  const Outcome a = run("auto_margin", "tune servo --auto " + req + " --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  const nlohmann::json& m = j.at("auto").at("margin");
+  EXPECT_TRUE(m.at("pass").get<bool>());
+  EXPECT_EQ(m.at("fraction").get<double>(), 0.05);
+  EXPECT_EQ(m.at("runs").get<int>(), 8);
+  const nlohmann::json& overshoot = m.at("requirements").at(0);
+  EXPECT_EQ(overshoot.at("name").get<std::string>(), "max_overshoot_pct");
+  EXPECT_LE(overshoot.at("worst_value").get<double>(), 2.0);
+  EXPECT_GE(overshoot.at("worst_value").get<double>(), j.at("overshoot_pct").get<double>());
+  EXPECT_GE(overshoot.at("slack").get<double>(), 0.0);
+  // "gains found: kp 834, kd 63.67, ki 578.9 (cost ...)": run those digits as given.
+  const std::string message = j.at("auto").at("message").get<std::string>();
+  const auto at = message.find("kp ");
+  ASSERT_NE(at, std::string::npos) << message;
+  double kp = 0, kd = 0, ki = 0;
+  ASSERT_EQ(std::sscanf(message.c_str() + at, "kp %lf, kd %lf, ki %lf", &kp, &kd, &ki), 3) << message;
+  EXPECT_EQ(kp, j.at("gains").at("kp").get<double>());
+  EXPECT_EQ(ki, j.at("gains").at("ki").get<double>());
+  const std::string printed = message.substr(at, message.find(" (cost") - at);
+  std::string given = printed;  // "kp 834, kd 63.67, ki 578.9" -> "--kp 834 --kd 63.67 --ki 578.9"
+  for (const char* g : {"kp ", "kd ", "ki "}) given.replace(given.find(g), 3, std::string("--") + g);
+  given.erase(std::remove(given.begin(), given.end(), ','), given.end());
+  const Outcome again = run("auto_again", "tune servo " + given + " " + req + " --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json k = nlohmann::json::parse(again.out);
+  EXPECT_EQ(k.at("overshoot_pct").get<double>(), j.at("overshoot_pct").get<double>()) << given;
+  EXPECT_EQ(k.at("settling_time_s").get<double>(), j.at("settling_time_s").get<double>());
+  // The table says the margin too.
+  const Outcome t = run("auto_margin_table", "tune servo --auto " + req);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("margin: +-5 % of each gain"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("gains: " + printed + ";"), std::string::npos) << t.out;
+
+  const Outcome none = run("auto_margin_none", "tune servo --auto --max-overshoot 0.5 "
+                                               "--max-settling 0.25 --margin 0.3 --duration 5 "
+                                               "--max-evals 60");
+  EXPECT_EQ(none.exit_code, 3) << none.out << none.err;
+  EXPECT_NE(none.out.find("no gains found meeting the requirements within +-30 % of each gain"),
+            std::string::npos) << none.out;
+  EXPECT_NE(none.out.find("(limit 0.5) at kp "), std::string::npos) << none.out;
+  const Outcome bad = run("auto_margin_bad", "tune ground --auto --margin 2");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("error: --margin: expected a fraction"), std::string::npos) << bad.err;
 }
 
 TEST(TuneCli, PlotAndBodeWriteTheirFiles) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -275,7 +276,9 @@ TEST(AutoTune, ServoGainsMeetOvershootAndSettlingWhenSimulatedAgain) {
   o.max_evaluations = 60;
   const ServoAutoResult a = auto_tune_servo(rig, q, o);
   ASSERT_TRUE(a.report.found) << a.report.message;
-  EXPECT_LE(a.report.evaluations, 60);
+  // Each phase keeps to its budget: the search, then the search on with the margin.
+  EXPECT_LE(a.report.margin_evaluations, 60);
+  EXPECT_LE(a.report.evaluations - a.report.margin_evaluations, 60);
   // Simulated again, independently of the search, as given and with a quarter of the step.
   for (double dt : {1e-3, 2.5e-4}) {
     ServoRig again = rig;
@@ -289,6 +292,76 @@ TEST(AutoTune, ServoGainsMeetOvershootAndSettlingWhenSimulatedAgain) {
   // The paper's gains miss the 1 s settling: the search had to move.
   ServoRig paper = rig;
   EXPECT_FALSE(all_pass(check(run_servo_rig(paper), q)));
+}
+
+// The requirements at every corner of gains x (1 +- margin), simulated here, apart from the
+// search; returns the worst (highest) value of requirement `index` there.
+template <class Rig, class Req, class Run>
+double check_corners(const Rig& rig, const PidGains& g, const Req& q, double margin, Run run,
+                     std::size_t index, bool expect_pass) {
+  double worst = -std::numeric_limits<double>::infinity();
+  for (double fp : {1.0 - margin, 1.0 + margin})
+    for (double fd : {1.0 - margin, 1.0 + margin})
+      for (double fi : {1.0 - margin, 1.0 + margin}) {
+        Rig r = rig;
+        r.gains = {g.kp * fp, g.kd * fd, g.ki * fi};
+        const auto checks = check(run(r), q);
+        if (expect_pass) {
+          EXPECT_TRUE(all_pass(checks)) << "at kp x " << fp << ", kd x " << fd << ", ki x " << fi
+                                        << ": " << checks[index].name << " " << checks[index].value;
+        }
+        worst = std::max(worst, checks[index].value);
+      }
+  return worst;
+}
+
+// What the issue saw: minimizing the cost puts the answer on the edge of a requirement (1.997 %
+// overshoot against 2 %), where the digits printed or a small error in a gain break it. The
+// answer's gains are the digits printed, and the requirements hold at them and at every corner
+// of gains x (1 +- 5 %), simulated again here; without the margin some corner misses.
+TEST(AutoTune, RequirementsHoldAtThePrintedGainsAndWithinTheMargin) {
+  ServoRig rig;
+  rig.sim.duration_s = 5.0;
+  ServoRequirements q;
+  q.max_overshoot_pct = 2.0;
+  q.max_settling_s = 1.0;
+  AutoTuneOptions o;  // the default budget: enough for the search to reach the edge
+  const ServoAutoResult a = auto_tune_servo(rig, q, o);
+  ASSERT_TRUE(a.report.found) << a.report.message;
+  const PidGains& g = a.report.gains;
+  for (double v : {g.kp, g.kd, g.ki}) EXPECT_EQ(std::stod(gain_text(v)), v) << gain_text(v);
+  EXPECT_NE(a.report.message.find("kp " + gain_text(g.kp) + ", kd " + gain_text(g.kd)),
+            std::string::npos) << a.report.message;
+  const double worst = check_corners(rig, g, q, 0.05, run_servo_rig, 0, true);
+  // The report's worst is of the same runs, and the answer is off the edge.
+  ASSERT_TRUE(a.report.margin);
+  ASSERT_EQ(a.report.margin->checks.size(), 2u);
+  EXPECT_EQ(a.report.margin->checks[0].worst_value, worst);
+  EXPECT_DOUBLE_EQ(a.report.margin->checks[0].slack, 2.0 - worst);
+  EXPECT_GE(a.report.margin->worst_cost, a.report.margin->cost);
+
+  o.gain_margin = 0.0;
+  const ServoAutoResult edge = auto_tune_servo(rig, q, o);
+  ASSERT_TRUE(edge.report.found) << edge.report.message;
+  EXPECT_FALSE(edge.report.margin);
+  EXPECT_GT(check_corners(rig, edge.report.gains, q, 0.05, run_servo_rig, 0, false), 2.0);
+}
+
+// The same for the ground rig and a requirement set of the user's (not the paper's).
+TEST(AutoTune, GroundRequirementsHoldWithinTheMargin) {
+  GroundRig g;
+  g.sim.duration_s = 0.6;
+  GroundRequirements q;
+  q.max_sink_m = 0.005;
+  q.no_bounce = true;
+  AutoTuneOptions o;
+  o.max_evaluations = 30;
+  o.gain_margin = 0.1;
+  const GroundAutoResult a = auto_tune_ground(g, q, o);
+  ASSERT_TRUE(a.report.found) << a.report.message;
+  const double worst = check_corners(g, a.report.gains, q, 0.1, run_ground_rig, 0, true);
+  EXPECT_EQ(a.report.margin->checks[0].worst_value, worst);
+  EXPECT_LE(worst, 0.005);
 }
 
 TEST(AutoTune, GroundAndFrictionGainsMeetThePapersRequirementsWhenSimulatedAgain) {

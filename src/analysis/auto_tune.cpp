@@ -1,14 +1,17 @@
 #include "analysis/auto_tune.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <nlopt.hpp>
 
+#include "analysis/sweep.hpp"
 #include "core/input_error.hpp"
 #include "scenario/runner.hpp"
 
@@ -146,6 +149,23 @@ double friction_cost(const FrictionRig& rig, const FrictionRigResult& r, double 
   return settle + w * r.peak_friction_N / std::abs(rig.force_N);
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Printed gains
+
+std::string gain_text(double gain) { return fmt::format("{:.{}g}", gain, kGainDigits); }
+
+PidGains printed_gains(const PidGains& gains) {
+  const auto printed = [](double v) {
+    if (!std::isfinite(v)) return v;
+    const std::string text = gain_text(v);
+    double parsed = v;
+    std::from_chars(text.data(), text.data() + text.size(), parsed);
+    return parsed;
+  };
+  return {printed(gains.kp), printed(gains.kd), printed(gains.ki)};
+}
+
 // ---------------------------------------------------------------------------------------------
 // Automatic tuning
 
@@ -154,7 +174,8 @@ namespace {
 struct Outcome {
   bool completed = false;
   double cost = kNaN;
-  std::vector<RequirementCheck> checks;
+  std::vector<RequirementCheck> checks;  ///< limits * tighten
+  std::vector<RequirementCheck> given;   ///< the same run, limits as given
 };
 // Simulates the rig with these gains: `fine` for the verification settings; limits * tighten.
 using Evaluate = std::function<Outcome(const PidGains&, bool fine, double tighten)>;
@@ -166,8 +187,11 @@ double penalized(const Outcome& o) {
   return p;
 }
 
+bool passes(const Outcome& o) { return o.completed && all_pass(o.checks); }
+bool passes_as_given(const Outcome& o) { return o.completed && all_pass(o.given); }
+
 std::string describe(const PidGains& g) {
-  return fmt::format("kp {:.4g}, kd {:.4g}, ki {:.4g}", g.kp, g.kd, g.ki);
+  return fmt::format("kp {}, kd {}, ki {}", gain_text(g.kp), gain_text(g.kd), gain_text(g.ki));
 }
 
 std::string value_text(const RequirementCheck& c) {
@@ -191,11 +215,11 @@ struct GainBox {
   std::vector<double> x0, lower, upper;
 
   int size() const { return static_cast<int>(free.size()); }
+  /// The gains at x, as printed (kGainDigits digits): only printable gains are simulated.
   PidGains gains_at(const std::vector<double>& x) const {
     double v[3] = {start.kp, start.kd, start.ki};
-    for (int k = 0; k < size(); ++k)  // (a gain the search left where it started keeps its exact value)
-      if (x[k] != x0[k]) v[free[k]] = std::pow(10.0, std::clamp(x[k], lower[k], upper[k]));
-    return PidGains{v[0], v[1], v[2]};
+    for (int k = 0; k < size(); ++k) v[free[k]] = std::pow(10.0, std::clamp(x[k], lower[k], upper[k]));
+    return printed_gains(PidGains{v[0], v[1], v[2]});
   }
 };
 
@@ -207,6 +231,11 @@ GainBox gain_box(const PidGains& start, const AutoTuneOptions& options) {
     throw InputError(SourceLocation{"decades", 0, 0}, "expected a number in (0, 6]");
   if (!(options.effort_weight >= 0.0 && std::isfinite(options.effort_weight)))
     throw InputError(SourceLocation{"effort_weight", 0, 0}, "expected a finite number >= 0");
+  if (!(options.gain_margin >= 0.0 && options.gain_margin <= 0.5))
+    throw InputError(SourceLocation{"gain_margin", 0, 0},
+                     "expected a fraction of each gain in [0, 0.5], e.g. 0.05 for +-5 %");
+  if (!(options.limit_tightening >= 0.0 && options.limit_tightening < 1.0))
+    throw InputError(SourceLocation{"limit_tightening", 0, 0}, "expected a fraction in [0, 1)");
   GainBox box;
   box.start = start;
   const double start_values[3] = {start.kp, start.kd, start.ki};
@@ -224,35 +253,106 @@ GainBox gain_box(const PidGains& start, const AutoTuneOptions& options) {
   return box;
 }
 
-// One simulation of the search.
+// The margin set of gains g: the 2^n corners of the box g_i (1 +- margin) of the tuned gains.
+// Corners rather than one gain at a time: a requirement monotone in each gain is worst at a
+// corner, often one where gains move in opposite directions (overshoot grows with kp and falls
+// with kd), which one-at-a-time perturbations never try; for 3 gains that is 8 runs, not 6.
+struct Corner {
+  PidGains gains;
+  std::string where;  // "kp +5 %, kd -5 %, ki +5 %"
+};
+
+std::vector<Corner> margin_corners(const GainBox& box, const PidGains& g, double margin) {
+  static constexpr const char* kNames[3] = {"kp", "kd", "ki"};
+  const int n = box.size();
+  std::vector<Corner> corners;
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    double v[3] = {g.kp, g.kd, g.ki};
+    std::string where;
+    for (int k = 0; k < n; ++k) {
+      const bool up = (mask >> k & 1) != 0;
+      v[box.free[k]] *= up ? 1.0 + margin : 1.0 - margin;
+      where += fmt::format("{}{} {}{:g} %", where.empty() ? "" : ", ", kNames[box.free[k]],
+                           up ? "+" : "-", 100.0 * margin);
+    }
+    corners.push_back({PidGains{v[0], v[1], v[2]}, where});
+  }
+  return corners;
+}
+
+// One point of a search: its run, and with a margin the runs of its corners.
 struct Trial {
   std::vector<double> x;
   PidGains gains;
   Outcome outcome;
-  double score = 0.0;
-  bool feasible = false;
+  std::vector<Outcome> corners;  // margin_corners order; empty when not simulated
+  double score = 0.0;            // penalized; the worst over the corners when they ran
+  bool feasible = false;         // tightened limits met (and at every corner, with a margin)
 };
 
-// The trials of a search, run with the requirements tightened by the margin.
+// The trials of a search, run with the requirements tightened. With a margin, each point's
+// score is the worst penalized cost over its margin set; the corners of a point whose own run
+// already scores worse than the best point with its corners are not simulated (its worst
+// cannot be better), and such a point is not feasible.
 struct Trials {
+  Trials(const GainBox& b, const Evaluate& e, double tighten_limits, double gain_margin)
+      : box(b), evaluate(e), tighten(tighten_limits), margin(gain_margin) {}
   const GainBox& box;
   const Evaluate& evaluate;
   double tighten = 1.0;
+  double margin = 0.0;
   std::vector<Trial> list;
+  int simulations = 0;
+  double best_with_corners = std::numeric_limits<double>::infinity();
 
   double run(const std::vector<double>& x) {
     Trial t;
     t.x = x;
     t.gains = box.gains_at(x);
     t.outcome = evaluate(t.gains, false, tighten);
+    ++simulations;
     t.score = penalized(t.outcome);
-    t.feasible = t.outcome.completed && all_pass(t.outcome.checks);
-    list.push_back(t);
-    return t.score;
+    t.feasible = passes(t.outcome);
+    if (margin > 0.0) {
+      if (t.score < best_with_corners) {
+        run_corners(t);
+        best_with_corners = std::min(best_with_corners, t.score);
+      } else {
+        t.feasible = false;
+      }
+    }
+    list.push_back(std::move(t));
+    return list.back().score;
   }
-  int count() const { return static_cast<int>(list.size()); }
+  void run_corners(Trial& t) {
+    const std::vector<Corner> corners = margin_corners(box, t.gains, margin);
+    t.corners.resize(corners.size());
+    for_each_in_parallel(corners.size(), 0, [&](std::size_t i) {
+      t.corners[i] = evaluate(corners[i].gains, false, tighten);
+    });
+    simulations += static_cast<int>(corners.size());
+    for (const Outcome& c : t.corners) {
+      t.score = std::max(t.score, penalized(c));
+      t.feasible = t.feasible && passes(c);
+    }
+  }
+  int count() const { return simulations; }
+  /// The most simulations one more point can take.
+  int per_point() const { return margin > 0.0 ? 1 + (1 << box.size()) : 1; }
   bool any_feasible() const {
     return std::any_of(list.begin(), list.end(), [](const Trial& t) { return t.feasible; });
+  }
+  /// The lowest score; with a margin, of the points that meet the requirements themselves and
+  /// whose corners ran, if any (what is missed is then where in the margin set).
+  const Trial* best() const {
+    const Trial* b = nullptr;
+    for (const auto& t : list)
+      if (b == nullptr || t.score < b->score) b = &t;
+    const Trial* centred = nullptr;
+    for (const auto& t : list)
+      if (!t.corners.empty() && passes(t.outcome) && (centred == nullptr || t.score < centred->score))
+        centred = &t;
+    return centred != nullptr ? centred : b;
   }
 };
 
@@ -281,12 +381,43 @@ std::size_t run_start_design(Trials& trials, double decades, int budget) {
   return trials.list.size();
 }
 
-// Local searches (NLopt's Subplex, derivative-free: settling time is not smooth in the gains)
-// from the best design points, until the budget is spent or a feasible point was refined.
-// Returns how many ran.
-int run_local_searches(Trials& trials, std::size_t design_size, double decades, int budget) {
+// One run of NLopt's Subplex (derivative-free: settling time is not smooth in the gains) on the
+// trials' score from x, steps of `initial_step` decades at first, until one more point could
+// take trials.count() past `budget` simulations, or it converges.
+void subplex(Trials& trials, std::vector<double> x, double initial_step, int budget) {
   const GainBox& box = trials.box;
-  const int n = box.size();
+  nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(box.size()));
+  opt.set_lower_bounds(box.lower);
+  opt.set_upper_bounds(box.upper);
+  opt.set_maxeval(std::max(1, budget - trials.count()));
+  opt.set_xtol_abs(1e-3);  // decades of gain
+  opt.set_ftol_rel(1e-6);
+  opt.set_initial_step(initial_step);
+  struct Data {
+    Trials* trials;
+    int budget;
+  } data{&trials, budget};
+  auto objective = [](const std::vector<double>& point, std::vector<double>&, void* d) {
+    auto* data = static_cast<Data*>(d);
+    if (data->trials->count() + data->trials->per_point() > data->budget)
+      throw nlopt::forced_stop();
+    return data->trials->run(point);
+  };
+  opt.set_min_objective(objective, &data);
+  double f = 0.0;
+  try {
+    opt.optimize(x, f);
+  } catch (const nlopt::roundoff_limited&) {
+    // The best point so far stands (we keep every trial ourselves).
+  } catch (const nlopt::forced_stop&) {
+  } catch (const std::invalid_argument&) {
+  }
+}
+
+// Local searches from the best design points, until the budget is spent or a feasible point
+// was refined. Returns how many ran.
+int run_local_searches(Trials& trials, std::size_t design_size, double decades, int budget) {
+  const int n = trials.box.size();
   std::vector<std::size_t> order(design_size);
   for (std::size_t i = 0; i < design_size; ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -294,115 +425,182 @@ int run_local_searches(Trials& trials, std::size_t design_size, double decades, 
   });
   int local_runs = 0;
   for (std::size_t i = 0; i < order.size() && local_runs < 3; ++i) {
-    const int remaining = budget - trials.count();
-    if (remaining < 2 * n + 2) break;
-    nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
-    opt.set_lower_bounds(box.lower);
-    opt.set_upper_bounds(box.upper);
-    opt.set_maxeval(remaining);
-    opt.set_xtol_abs(1e-3);  // decades of gain
-    opt.set_ftol_rel(1e-6);
-    opt.set_initial_step(decades / 4.0);
-    auto objective = [](const std::vector<double>& x, std::vector<double>&, void* data) {
-      return static_cast<Trials*>(data)->run(x);
-    };
-    opt.set_min_objective(objective, &trials);
-    std::vector<double> x = trials.list[order[i]].x;
-    double f = 0.0;
-    try {
-      opt.optimize(x, f);
-    } catch (const nlopt::roundoff_limited&) {
-      // The best point so far stands (we keep every trial ourselves).
-    } catch (const nlopt::forced_stop&) {
-    } catch (const std::invalid_argument&) {
-    }
+    if (budget - trials.count() < 2 * n + 2) break;
+    subplex(trials, trials.list[order[i]].x, decades / 4.0, budget);
     ++local_runs;
     if (trials.any_feasible()) break;
   }
   return local_runs;
 }
 
-// Verifies the best feasible candidates: re-simulated as given, then with the finer settings;
-// the first that passes both is the answer (report.found). Returns what failed, in words.
-std::string verify_candidates(const Trials& trials, int candidates, const Evaluate& evaluate,
-                              AutoTuneReport& report) {
+// The feasible trials, cheapest first (by score: the worst cost over the margin set, if any).
+std::vector<const Trial*> candidates(const Trials& trials) {
   std::vector<const Trial*> feasible;
   for (const auto& t : trials.list)
     if (t.feasible) feasible.push_back(&t);
-  std::sort(feasible.begin(), feasible.end(),
-            [](const Trial* a, const Trial* b) { return a->outcome.cost < b->outcome.cost; });
+  std::stable_sort(feasible.begin(), feasible.end(),
+                   [](const Trial* a, const Trial* b) { return a->score < b->score; });
+  return feasible;
+}
+
+// Whether requirement check a is worse than b: missed before met, then by how far it misses,
+// then by the smaller slack (limit - value).
+bool worse(const RequirementCheck& a, const RequirementCheck& b) {
+  if (a.pass != b.pass) return !a.pass;
+  if (!a.pass) return a.violation > b.violation;
+  return a.limit - a.value < b.limit - b.value;
+}
+
+// The requirements (limits as given) and the cost over a trial's margin set (its corners ran).
+MarginReport margin_report(const GainBox& box, const Trial& t, double margin) {
+  const std::vector<Corner> corners = margin_corners(box, t.gains, margin);
+  MarginReport m;
+  m.fraction = margin;
+  m.set = fmt::format("the gains and the {} corners of each tuned gain x (1 +- {:g})",
+                      corners.size(), margin);
+  m.runs = static_cast<int>(t.corners.size());
+  m.cost = t.outcome.cost;
+  m.worst_cost = t.outcome.cost;
+  m.worst_cost_where = "the gains";
+  m.pass = passes_as_given(t.outcome);
+  for (std::size_t r = 0; r < t.outcome.given.size(); ++r) {
+    const RequirementCheck* worst = &t.outcome.given[r];
+    std::string where = "the gains";
+    for (std::size_t i = 0; i < t.corners.size(); ++i)
+      if (worse(t.corners[i].given[r], *worst)) {
+        worst = &t.corners[i].given[r];
+        where = corners[i].where;
+      }
+    const double slack = std::isfinite(worst->value) ? worst->limit - worst->value : kNaN;
+    m.checks.push_back({worst->name, worst->limit, worst->value, slack, where, worst->pass});
+  }
+  for (std::size_t i = 0; i < t.corners.size(); ++i) {
+    const Outcome& c = t.corners[i];
+    m.pass = m.pass && passes_as_given(c);
+    if (!(c.cost <= m.worst_cost)) {  // (a NaN cost, of a failed run, is the worst)
+      m.worst_cost = c.cost;
+      m.worst_cost_where = corners[i].where;
+    }
+  }
+  return m;
+}
+
+// What the worst requirement over a margin set is: "max_overshoot_pct 2.13 (limit 2) at kp +5 %".
+std::string margin_failure(const MarginReport& m) {
+  std::string missed;
+  for (const MarginCheck& c : m.checks)
+    if (!c.pass)
+      missed += fmt::format("{}{} {} (limit {:.4g}) at {}", missed.empty() ? "" : ", ", c.name,
+                            std::isfinite(c.worst_value) ? fmt::format("{:.4g}", c.worst_value)
+                                                         : std::string("undefined"),
+                            c.limit, c.where);
+  return missed.empty() ? "a run of its margin set did not complete" : missed;
+}
+
+// Verifies the best feasible candidates with the finer settings (limits as given); the first
+// that passes there, and as given at the gains and every corner, is the answer (report.found).
+// Returns what failed, in words.
+std::string verify_candidates(const Trials& trials, int count, const Evaluate& evaluate,
+                              AutoTuneReport& report) {
+  const std::vector<const Trial*> list = candidates(trials);
   std::string rejected;
-  for (std::size_t i = 0; i < feasible.size() && static_cast<int>(i) < candidates; ++i) {
-    const Trial& t = *feasible[i];
-    const Outcome as_given = evaluate(t.gains, false, 1.0);
+  for (std::size_t i = 0; i < list.size() && static_cast<int>(i) < count; ++i) {
+    const Trial& t = *list[i];
     const Outcome fine = evaluate(t.gains, true, 1.0);
-    report.verification_runs += 2;
-    if (as_given.completed && all_pass(as_given.checks) && fine.completed && all_pass(fine.checks)) {
+    report.verification_runs += 1;
+    std::optional<MarginReport> margin;
+    if (trials.margin > 0.0) margin = margin_report(trials.box, t, trials.margin);
+    const bool given_ok = passes_as_given(t.outcome) && (!margin || margin->pass);
+    if (given_ok && passes_as_given(fine)) {
       report.found = true;
       report.gains = t.gains;
-      report.cost = as_given.cost;
-      report.checks = as_given.checks;
+      report.cost = t.outcome.cost;
+      report.checks = t.outcome.given;
+      report.margin = margin;
       report.verification = fmt::format(
-          "re-simulated with the given settings: {}; and with finer integration: {}",
-          describe(as_given.checks), describe(fine.checks));
-      report.message = fmt::format("gains found: {} (cost {:.4g})", describe(t.gains), as_given.cost);
+          "simulated with the given settings: {}; again with finer integration: {}",
+          describe(t.outcome.given), describe(fine.given));
+      report.message = fmt::format("gains found: {} (cost {:.4g})", describe(t.gains), t.outcome.cost);
       return rejected;
     }
     rejected += fmt::format("{}{} failed on re-simulation ({})", rejected.empty() ? "" : "; ",
                             describe(t.gains),
-                            !(as_given.completed && all_pass(as_given.checks))
-                                ? describe(as_given.checks)
-                                : "finer integration: " + describe(fine.checks));
+                            !given_ok ? (margin ? margin_failure(*margin) : describe(t.outcome.given))
+                                      : "finer integration: " + describe(fine.given));
   }
   return rejected;
 }
 
-// Nothing verified: reports the best attempt as it is, re-simulated with the limits as given.
+// Nothing verified: reports the best attempt as it is, with the limits as given, and with a
+// margin which requirement it missed at which gains.
 void report_best_attempt(const Trials& trials, const std::string& rejected, double decades,
-                         const Evaluate& evaluate, AutoTuneReport& report) {
-  const Trial* best = &trials.list.front();
-  for (const auto& t : trials.list)
-    if (t.score < best->score) best = &t;
-  const Outcome again = evaluate(best->gains, false, 1.0);
-  report.verification_runs += 1;
-  report.gains = best->gains;
-  report.cost = again.cost;
-  report.checks = again.checks;
-  report.verification = rejected.empty() ? "no candidate met the requirements during the search"
-                                         : rejected;
+                         AutoTuneReport& report) {
+  const Trial& best = *trials.best();
+  report.gains = best.gains;
+  report.cost = best.outcome.cost;
+  report.checks = best.outcome.given;
+  report.verification =
+      !rejected.empty() ? rejected
+      : trials.margin > 0.0
+          ? "no candidate met the requirements at every corner of its margin set during the search"
+          : "no candidate met the requirements during the search";
   std::string missed;
-  for (const auto& c : again.checks)
+  for (const auto& c : best.outcome.given)
     if (!c.pass)
       missed += fmt::format("{}{} {} (limit {:.4g})", missed.empty() ? "" : ", ", c.name,
                             value_text(c), c.limit);
-  if (!again.completed) missed = "the run did not complete" + (missed.empty() ? "" : ": " + missed);
+  if (!best.outcome.completed)
+    missed = "the run did not complete" + (missed.empty() ? "" : ": " + missed);
+  if (missed.empty() && !best.corners.empty()) {
+    report.margin = margin_report(trials.box, best, trials.margin);
+    if (!report.margin->pass)
+      missed = fmt::format("them within +-{:g} % of each gain: {}", 100.0 * trials.margin,
+                           margin_failure(*report.margin));
+  }
   report.message = fmt::format(
-      "no gains found meeting the requirements in {} simulations (search box: each starting gain "
-      "x 10^+-{}); best attempt {} misses {}",
-      report.evaluations, decades, describe(best->gains),
-      missed.empty() ? "them only within the search margin" : missed);
+      "no gains found meeting the requirements{} in {} simulations (search box: each starting "
+      "gain x 10^+-{}); best attempt {} misses {}",
+      trials.margin > 0.0 ? fmt::format(" within +-{:g} % of each gain", 100.0 * trials.margin)
+                          : "",
+      report.evaluations, decades, describe(best.gains),
+      missed.empty() ? "them only within the search's tightened limits" : missed);
 }
 
 AutoTuneReport search(const PidGains& start, const AutoTuneOptions& options,
                       const Evaluate& evaluate) {
   const GainBox box = gain_box(start, options);
-  Trials trials{box, evaluate, 1.0 - options.margin, {}};
+  const double tighten = 1.0 - options.limit_tightening;
+  Trials trials(box, evaluate, tighten, 0.0);
   const int budget = options.max_evaluations;
   const std::size_t design_size = run_start_design(trials, options.decades, budget);
   const int local_runs = run_local_searches(trials, design_size, options.decades, budget);
 
   AutoTuneReport report;
   report.start = start;
-  report.evaluations = trials.count();
   const int n = box.size();
   report.algorithm = fmt::format(
       "{}-point start design, then NLopt LN_SBPLX (Subplex) on log10 of {} in [start/10^{}, "
       "start*10^{}]; {} local run{}; requirements tightened by {:.3g} % during the search",
       design_size, n == 3 ? "kp, kd, ki" : std::to_string(n) + " gains", options.decades,
-      options.decades, local_runs, local_runs == 1 ? "" : "s", 100.0 * options.margin);
+      options.decades, local_runs, local_runs == 1 ? "" : "s", 100.0 * options.limit_tightening);
+  // With a margin: Subplex on again from the cheapest feasible point, on the worst penalized
+  // cost over each point's margin set. (Nothing feasible without it: nothing with it either.)
+  Trials margined(box, evaluate, tighten, options.gain_margin);
+  const bool with_margin = options.gain_margin > 0.0 && trials.any_feasible();
+  if (with_margin) {
+    const double step = 4.0 * std::log10(1.0 + options.gain_margin);  // two margin boxes
+    subplex(margined, candidates(trials).front()->x, step, budget);
+    report.margin_evaluations = margined.count();
+    report.algorithm += fmt::format(
+        "; then Subplex from the cheapest on the worst cost over the {} corners of the gains x "
+        "(1 +- {:g}), {} simulations",
+        1 << n, options.gain_margin, margined.count());
+  }
+  report.evaluations = trials.count() + margined.count();
+  const Trials& final_trials = with_margin ? margined : trials;
   const std::string rejected =
-      verify_candidates(trials, options.verify_candidates, evaluate, report);
-  if (!report.found) report_best_attempt(trials, rejected, options.decades, evaluate, report);
+      verify_candidates(final_trials, options.verify_candidates, evaluate, report);
+  if (!report.found) report_best_attempt(final_trials, rejected, options.decades, report);
   return report;
 }
 
@@ -420,7 +618,8 @@ AutoResult auto_tune_rig(const Rig& rig, const Req& req, const AutoTuneOptions& 
     r.gains = g;
     if (fine) r.sim = finer(r.sim);
     const auto res = run(r);
-    return Outcome{res.sim.completed, cost(r, res, options.effort_weight), check(res, req, tighten)};
+    return Outcome{res.sim.completed, cost(r, res, options.effort_weight), check(res, req, tighten),
+                   check(res, req, 1.0)};
   };
   AutoResult out;
   out.report = search(rig.gains, options, evaluate);

@@ -59,6 +59,30 @@ Json to_json(const FrequencyResponse& f) {
   return j;
 }
 
+Json to_json(const MarginReport& m) {
+  Json j;
+  j["fraction"] = m.fraction;
+  j["set"] = m.set;
+  j["runs"] = m.runs;
+  j["pass"] = m.pass;
+  Json checks = Json::array();
+  for (const auto& c : m.checks) {
+    Json k;
+    k["name"] = c.name;
+    k["limit"] = number_or_null(c.limit);
+    k["worst_value"] = number_or_null(c.worst_value);
+    k["slack"] = number_or_null(c.slack);
+    k["where"] = c.where;
+    k["pass"] = c.pass;
+    checks.push_back(k);
+  }
+  j["requirements"] = checks;
+  j["cost"] = number_or_null(m.cost);
+  j["worst_cost"] = number_or_null(m.worst_cost);
+  j["worst_cost_where"] = m.worst_cost_where;
+  return j;
+}
+
 Json to_json(const AutoTuneReport& r) {
   Json j;
   j["found"] = r.found;
@@ -66,10 +90,12 @@ Json to_json(const AutoTuneReport& r) {
   j["gains"] = to_json(r.gains);
   j["cost"] = number_or_null(r.cost);
   j["evaluations"] = r.evaluations;
+  j["margin_evaluations"] = r.margin_evaluations;
   j["verification_runs"] = r.verification_runs;
   j["algorithm"] = r.algorithm;
   j["verification"] = r.verification;
   j["message"] = r.message;
+  j["margin"] = r.margin ? to_json(*r.margin) : Json(nullptr);
   return j;
 }
 

@@ -13,6 +13,9 @@ Json to_json(const PidGains& g);
 Json to_json(const std::vector<RequirementCheck>& checks);
 Json to_json(const Margins& m);
 Json to_json(const FrequencyResponse& f);
+/// The margin set's requirements: name, limit, worst_value, slack (limit - worst_value), where
+/// (the corner), pass; and cost, worst_cost, worst_cost_where.
+Json to_json(const MarginReport& m);
 Json to_json(const AutoTuneReport& r);
 /// The JSON objects of the tune commands: rig, gains, parameters, integrator, the metrics (named
 /// as in docs/tuning.md), requirements, pass.

@@ -37,6 +37,7 @@ const std::map<std::string, std::string>& flag_of_field() {
       {"max_evaluations", "--max-evals"},  // tune --auto and optimize
       {"decades", "--decades"},
       {"effort_weight", "--effort-weight"},
+      {"gain_margin", "--margin"},
       // stepinfo
       {"rise_low", "--rise-limits"},
       {"rise_high", "--rise-limits"},

@@ -81,8 +81,11 @@ void add_auto_options(CLI::App* sub, AutoOptions& a, const std::string& cost) {
   sub->add_flag("--auto", a.enabled,
                 "Find gains meeting the requirements (NLopt, derivative-free: a start design,\n"
                 "then Subplex on log10 gains within start x 10^+-decades; gains that start at 0\n"
-                "stay 0), then verify them by re-simulating as given and with half the step\n"
-                "(cvode: tolerances / 10). Minimizes " + cost + ".\n"
+                "stay 0), then search on for gains that still meet them with every gain off by\n"
+                "--margin (each corner of gains x (1 +- margin)), then verify them by\n"
+                "re-simulating with half the step (cvode: tolerances / 10). Minimizes " + cost + "\n"
+                "(with a margin: its worst over the corners). The gains reported are the ones\n"
+                "simulated, to the 4 significant digits printed.\n"
                 "Exit 3 and 'no gains found' when nothing in the search box meets them.");
   sub->add_option("--max-evals", a.tune.max_evaluations,
                   "Simulations the search may use (verification not counted)")
@@ -91,6 +94,10 @@ void add_auto_options(CLI::App* sub, AutoOptions& a, const std::string& cost) {
                   "Weight w of the effort in the cost, s per unit of normalized peak effort")
       ->capture_default_str();
   sub->add_option("--decades", a.tune.decades, "Half-width of the search box, decades of each gain")
+      ->capture_default_str();
+  sub->add_option("--margin", a.tune.gain_margin,
+                  "Each gain may be off by this fraction: the requirements must hold at every\n"
+                  "corner of gains x (1 +- margin) (0: at the gains only)")
       ->capture_default_str();
 }
 
@@ -141,11 +148,29 @@ std::string integration_text(const RigIntegration& s, const SimResult& sim) {
   return fmt::format("{}, {:g} s simulated ({:.3g} s wall)", how, s.duration_s, sim.wall_time_s);
 }
 
+// "kp 1220, kd 78.86, ki 978.1": tuned gains as --auto printed and simulated them (gain_text),
+// else as given, to 6 digits.
+std::string gains_text(const PidGains& g, bool tuned) {
+  const auto text = [tuned](double v) { return tuned ? gain_text(v) : fmt::format("{:.6g}", v); };
+  return fmt::format("kp {}, kd {}, ki {}", text(g.kp), text(g.kd), text(g.ki));
+}
+
+void print_margin(const MarginReport& m) {
+  fmt::print("  margin: +-{:g} % of each gain, {} ({} runs):\n", 100.0 * m.fraction, m.set, m.runs);
+  for (const auto& c : m.checks)
+    fmt::print("    {:<28} worst {:>12} <= {:<12} slack {:<12} at {} {}\n", c.name,
+               number(c.worst_value), number(c.limit), number(c.slack), c.where,
+               c.pass ? "pass" : "FAIL");
+  fmt::print("    {:<28} {} at the gains, at most {} (at {})\n", "cost", number(m.cost),
+             number(m.worst_cost), m.worst_cost_where);
+}
+
 void print_auto(const AutoTuneReport& r) {
   fmt::print("auto: {}\n", r.message);
   fmt::print("  search: {}; {} simulations + {} verification runs\n", r.algorithm, r.evaluations,
              r.verification_runs);
   fmt::print("  verification: {}\n", r.verification);
+  if (r.margin) print_margin(*r.margin);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -218,8 +243,7 @@ int run_servo(ServoArgs& a) {
     if (report) print_auto(*report);
     fmt::print("servo rig: pendulum {:g} kg at {:g} m, hanging at rest, step {:g} rad at t = 0+\n",
                rig.mass_kg, rig.length_m, rig.step_rad);
-    fmt::print("gains: kp {:.6g}, kd {:.6g}, ki {:.6g}{}; {}\n", rig.gains.kp, rig.gains.kd,
-               rig.gains.ki,
+    fmt::print("gains: {}{}; {}\n", gains_text(rig.gains, report.has_value()),
                rig.torque_limit_Nm ? fmt::format(", torque limit {:g} N m", *rig.torque_limit_Nm) : "",
                integration_text(rig.sim, result.sim));
     if (!result.sim.completed) fmt::print("the run did not complete: {}\n", result.sim.message);
@@ -337,8 +361,8 @@ int run_ground(GroundArgs& a) {
     if (report) print_auto(*report);
     fmt::print("ground rig: one body {:g} kg, one contact point, dropped from {:g} m at rest ({} ground)\n",
                rig.mass_kg, rig.drop_m, to_string(rig.mode));
-    fmt::print("gains: kp {:.6g}, kd {:.6g}, ki {:.6g}; {}\n", rig.gains.kp, rig.gains.kd,
-               rig.gains.ki, integration_text(rig.sim, result.sim));
+    fmt::print("gains: {}; {}\n", gains_text(rig.gains, report.has_value()),
+               integration_text(rig.sim, result.sim));
     if (!result.sim.completed) fmt::print("the run did not complete: {}\n", result.sim.message);
     print_row("max sink", number(result.max_sink_m, "m"));
     print_row(fmt::format("bounces (rose > {:g} mm after liftoff)", 1e3 * kBounceHeight_m),
@@ -437,8 +461,8 @@ int run_friction(FrictionArgs& a) {
                "from t = {:g} s{}\n",
                rig.mass_kg, rig.force_N, rig.push_start_s,
                rig.coulomb_mu ? fmt::format(", Coulomb limit mu = {:g}", *rig.coulomb_mu) : "");
-    fmt::print("gains: kp {:.6g}, kd {:.6g}, ki {:.6g} (ground kp {:.4g}, kd {:.4g}, ki {:.4g}); {}\n",
-               rig.gains.kp, rig.gains.kd, rig.gains.ki, rig.ground.kp, rig.ground.kd, rig.ground.ki,
+    fmt::print("gains: {} (ground kp {:.4g}, kd {:.4g}, ki {:.4g}); {}\n",
+               gains_text(rig.gains, report.has_value()), rig.ground.kp, rig.ground.kd, rig.ground.ki,
                integration_text(rig.sim, result.sim));
     if (!result.sim.completed) fmt::print("the run did not complete: {}\n", result.sim.message);
     print_row("max slide", number(result.max_slide_m, "m"));

@@ -36,6 +36,7 @@ const std::map<std::string, std::string>& keyword_of_field() {
       {"stepinfo.rise_high", "rise_limits="},
       {"max_evaluations", "max_evals="},
       {"decades", "decades="},
+      {"gain_margin", "margin="},
       {"effort_weight", "effort_weight="},
       {"rise_low", "rise_limits="},
       {"rise_high", "rise_limits="},

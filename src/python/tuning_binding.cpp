@@ -50,6 +50,7 @@ AutoKeywords take_auto(Keywords& k) {
   k.integer("max_evals", a.tune.max_evaluations);
   k.number("effort_weight", a.tune.effort_weight);
   k.number("decades", a.tune.decades);
+  k.number("margin", a.tune.gain_margin);
   return a;
 }
 
