@@ -16,7 +16,8 @@ file(GLOB BIPEDSIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 pybind11_add_module(bipedsim_python MODULE NO_EXTRAS ${BIPEDSIM_PYTHON_SOURCES})
 set_target_properties(bipedsim_python PROPERTIES OUTPUT_NAME bipedsim)
 target_link_libraries(bipedsim_python PRIVATE bipedsim_analysis bipedsim_report)
-target_compile_definitions(bipedsim_python PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bipedsim_python PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}"
+                           BIPEDSIM_PYTHON_EXECUTABLE="${Python_EXECUTABLE}")
 
 if(BIPEDSIM_BUILD_TESTS)
   # pytest without its cache and bytecode: the source tree stays clean. The tests compare with
