@@ -68,8 +68,7 @@ int report_after_run(const std::filesystem::path& model_file, const std::filesys
     return make_report(out, options);
   } catch (const MissingToolError& e) {
     std::fflush(stdout);
-    fmt::print(stderr, "error: no report: {}\n(log.csv and summary.json are written in {})\n",
-               e.what(), out.string());
+    fmt::print(stderr, "error: {}\n", no_report_message(e, out));
     return kExitMissingTool;
   }
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/input_error.hpp"
+#include "io/external_tool.hpp"
 #include "python/bindings.hpp"
 
 #ifndef BIPEDSIM_VERSION
@@ -51,6 +52,9 @@ PYBIND11_MODULE(bipedsim, m) {
   // A bad file, key or value: the library's message ("file:line:column: what was expected").
   // A ValueError, so `except ValueError` catches it too.
   py::register_exception<bipedsim::InputError>(m, "InputError", PyExc_ValueError);
+  // A program the report needs (gnuplot, ffmpeg) is not installed: the message says which
+  // package to install. A RuntimeError, as the run itself succeeded.
+  py::register_exception<bipedsim::MissingToolError>(m, "MissingToolError", PyExc_RuntimeError);
   bipedsim::python::bind_dynamics(m);
   bipedsim::python::bind_run(m);
   bipedsim::python::bind_tuning(m);

@@ -1,5 +1,5 @@
 // bipedsim.run and bipedsim.load_scenario: a scenario run as `bipedsim run` makes it, its log
-// and summary handed back as NumPy arrays and a dict.
+// and summary handed back as NumPy arrays and a dict, and with report=True its report.
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -16,6 +16,7 @@
 #include "python/convert.hpp"
 #include "io/csv.hpp"
 #include "io/json.hpp"
+#include "report/report.hpp"
 #include "report/results_folder.hpp"
 #include "scenario/runner.hpp"
 
@@ -29,7 +30,34 @@ struct RunOutput {
   py::dict log;      ///< column name -> 1-D float64 array
   py::dict summary;  ///< summary.json as a dict
   py::object out;    ///< the results folder, or None when it was a temporary one
+  py::object report;  ///< with report=True: the files of the report (a dict), else None
 };
+
+// The report in `dir`, as `bipedsim run --out DIR` makes it after simulating (without its
+// progress bar); a missing program is the CLI's message, in Python's spelling.
+py::dict write_run_report(const std::filesystem::path& dir) {
+  ReportSummary made;
+  try {
+    py::gil_scoped_release release;
+    made = write_report(dir, ReportOptions{});
+  } catch (const MissingToolError& e) {
+    std::string message = no_report_message(e, dir);
+    const std::string flag = "--no-report";
+    if (const auto at = message.find(flag); at != std::string::npos)
+      message.replace(at, flag.size(), "report=False");
+    throw MissingToolError(message);
+  }
+  const auto absolute = [&](const std::filesystem::path& p) { return (dir / p).string(); };
+  py::list figures;
+  for (const FigureFiles& f : made.contents.figures) figures.append(absolute(f.png));
+  py::dict files;
+  files["html"] = made.html.string();
+  files["figures"] = figures;
+  files["mp4"] = absolute(made.contents.mp4);
+  files["gif"] = absolute(made.contents.gif);
+  files["snapshots"] = absolute(made.contents.snapshots);
+  return files;
+}
 
 /// A folder of its own under the system's temporary folder, removed with everything in it.
 /// Why: the runner streams its log to a file (memory does not grow with the run); without
@@ -88,10 +116,15 @@ RunResult run_watching_signals(const Scenario& scenario, const std::filesystem::
   return running.get();
 }
 
-RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool force) {
+RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool force,
+                     bool report) {
   const Scenario& scenario = *handle.scenario;
   std::optional<TemporaryFolder> temporary;
   std::filesystem::path dir;
+  if (report && out.is_none())
+    throw py::value_error(
+        "run(): report=True writes the report into the results folder; give out=DIR "
+        "(without out= the run's files are removed when run() returns)");
   if (out.is_none()) {
     temporary.emplace();
     dir = temporary->path();
@@ -100,6 +133,8 @@ RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool f
     check_results_folder(dir, {"log.csv", "summary.json"}, force);
   }
   const RunResult result = run_watching_signals(scenario, dir, handle.overrides);
+  // As `bipedsim run`: the folder keeps the model, so `bipedsim report DIR` works later.
+  if (!out.is_none()) save_model_copy(scenario.model_path, dir);
   const CsvTable log = read_csv_table(result.log_path);
   const Json summary = read_run_summary(result.summary_path);
   RunOutput output;
@@ -108,6 +143,7 @@ RunOutput run_loaded(const ScenarioHandle& handle, const py::object& out, bool f
   output.log = columns_to_dict(log.columns, log.values);
   output.summary = to_python(summary);
   output.out = out.is_none() ? py::object(py::none()) : py::object(py::str(dir.string()));
+  output.report = report ? py::object(write_run_report(dir)) : py::object(py::none());
   return output;
 }
 
@@ -174,6 +210,9 @@ void bind_run(py::module_& m) {
       .def_readonly("summary", &RunOutput::summary,
                     "summary.json as a dict: completed, diverged, fell, joints, feet, walk, ...")
       .def_readonly("out", &RunOutput::out, "The results folder given as out=, else None.")
+      .def_readonly("report", &RunOutput::report,
+                    "With report=True, the report's files (absolute paths): html, figures "
+                    "(the PNGs), mp4, gif, snapshots; else None.")
       .def("__repr__", [](const RunOutput& r) {
         const bool completed =
             r.summary.contains("completed") && r.summary["completed"].cast<bool>();
@@ -191,24 +230,28 @@ void bind_run(py::module_& m) {
 
   m.def(
       "run",
-      [](const py::object& scenario, const py::object& set, const py::object& out, bool force) {
+      [](const py::object& scenario, const py::object& set, const py::object& out, bool force,
+         bool report) {
         if (py::isinstance<ScenarioHandle>(scenario)) {
           if (!set.is_none())
             throw py::value_error(
                 "run(): give set= to load_scenario, or give run() the scenario's path");
-          return run_loaded(scenario.cast<const ScenarioHandle&>(), out, force);
+          return run_loaded(scenario.cast<const ScenarioHandle&>(), out, force, report);
         }
-        return run_loaded(load(scenario, set), out, force);
+        return run_loaded(load(scenario, set), out, force, report);
       },
       py::arg("scenario"), py::arg("set") = py::none(), py::arg("out") = py::none(),
-      py::arg("force") = false,
-      "Runs a scenario (a path, or a Scenario from load_scenario) as `bipedsim run` does, "
-      "without the report. Returns a RunResult: .log (dict of NumPy arrays, log.csv's "
-      "columns), .summary (dict, summary.json). out=DIR keeps log.csv and summary.json there "
-      "(force=True overwrites an earlier run's); without it they go to a temporary folder that "
-      "is removed. A run that diverges is no exception: summary['completed'] is False and the "
-      "log holds the samples up to the fault. Ctrl-C stops the run and raises "
-      "KeyboardInterrupt.");
+      py::arg("force") = false, py::arg("report") = false,
+      "Runs a scenario (a path, or a Scenario from load_scenario) as `bipedsim run` does. "
+      "Returns a RunResult: .log (dict of NumPy arrays, log.csv's columns), .summary (dict, "
+      "summary.json). out=DIR keeps log.csv, summary.json and model.yaml there (force=True "
+      "overwrites an earlier run's); without it they go to a temporary folder that is removed. "
+      "report=True (needs out=) also writes the report there as `bipedsim run` does: "
+      "figures/, animation.mp4, animation.gif, snapshots.png, report.html (.report lists "
+      "them); without gnuplot or ffmpeg it raises bipedsim.MissingToolError saying what to "
+      "install (the run's files are kept). A run that diverges is no exception: "
+      "summary['completed'] is False and the log holds the samples up to the fault. Ctrl-C "
+      "stops the run and raises KeyboardInterrupt.");
 }
 
 }  // namespace bipedsim::python

@@ -41,6 +41,11 @@ Model load_run_model(const std::filesystem::path& dir, const Json& summary) {
 
 }  // namespace
 
+std::string no_report_message(const MissingToolError& e, const std::filesystem::path& dir) {
+  return fmt::format("no report: {}\n(log.csv and summary.json are written in {})", e.what(),
+                     dir.string());
+}
+
 ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions& options,
                            ProgressBar* progress) {
   validate(options.animation);

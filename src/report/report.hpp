@@ -4,7 +4,9 @@
 // (docs/report.md). `bipedsim run` makes it after simulating; `bipedsim report DIR` remakes it
 // from the folder alone, without simulating again.
 #include <filesystem>
+#include <string>
 
+#include "io/external_tool.hpp"
 #include "report/animation.hpp"
 #include "report/html_report.hpp"
 #include "report/progress.hpp"
@@ -35,5 +37,10 @@ void save_model_copy(const std::filesystem::path& model_file, const std::filesys
 /// gnuplot or ffmpeg is not installed.
 ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions& options,
                            ProgressBar* progress = nullptr);
+
+/// What a run that wanted its report says when a program was missing (`bipedsim run` after
+/// "error: ", Python's MissingToolError): "no report: <e>\n(log.csv and summary.json are
+/// written in DIR)".
+std::string no_report_message(const MissingToolError& e, const std::filesystem::path& dir);
 
 }  // namespace bipedsim
