@@ -160,8 +160,7 @@ TEST(Plausibility, AWholeRobotInCentimetres) {
 
 // Trajectory angles: a column in degrees without `# units: deg`, and one outside limits_rad.
 TEST(Plausibility, TrajectoryAnglesInDegreesOrOutOfRange) {
-  const std::string model_text = edited("- name: knee_l", "origin_m: [0, -0.4]",
-                                        "origin_m: [0, -0.4]\n    limits_rad: [0, 2.4]");
+  const std::string model_text = kPaperModel;  // knee_l: limits_rad [-0.05, 2.4]
   const Model model = Model::compile(parse_model_spec(model_text, "robot.yaml"));
   const std::string csv =
       "time,hip_l,knee_l\n"
@@ -172,12 +171,19 @@ TEST(Plausibility, TrajectoryAnglesInDegreesOrOutOfRange) {
   std::vector<std::string> w;
   parse_trajectory(csv, "walk.csv", std::nullopt, &model, &w);
   ASSERT_EQ(w.size(), 2u) << joined(w);
-  EXPECT_EQ(w[0], "walk.csv:3: column 'hip_l': -30 rad is more than a full turn (2 pi rad): looks like degrees: add `# units: deg` (2 of 4 rows)");
-  EXPECT_EQ(w[1].rfind("walk.csv:4: column 'knee_l': 2.6 rad is outside joint 'knee_l''s range [0, 2.4] rad (limits_rad, robot.yaml:" + std::to_string(line_of(model_text, "- name: knee_l")) + ")", 0), 0u) << w[1];
+  EXPECT_EQ(w[0], "walk.csv:3: column 'hip_l': -30 rad is outside joint 'hip_l''s range [-2, 0.5] rad (limits_rad, robot.yaml:" + std::to_string(line_of(model_text, "- name: hip_l")) + "): looks like degrees: add `# units: deg` (2 of 4 rows)");
+  EXPECT_EQ(w[1].rfind("walk.csv:4: column 'knee_l': 2.6 rad is outside joint 'knee_l''s range [-0.05, 2.4] rad (limits_rad, robot.yaml:" + std::to_string(line_of(model_text, "- name: knee_l")) + ")", 0), 0u) << w[1];
   // Declared in degrees: the hip is fine, the knee (2.6 degrees) too.
   w.clear();
   parse_trajectory("# units: deg\n" + csv, "walk.csv", std::nullopt, &model, &w);
   EXPECT_EQ(joined(w), "");
+  // A joint without a range: a full turn is the bound.
+  const Model free_hip = Model::compile(parse_model_spec(
+      edited("- name: hip_l", "    limits_rad: [-2.0, 0.5]", "#", model_text), "robot.yaml"));
+  w.clear();
+  parse_trajectory(csv, "walk.csv", std::nullopt, &free_hip, &w);
+  ASSERT_EQ(w.size(), 2u) << joined(w);
+  EXPECT_EQ(w[0], "walk.csv:3: column 'hip_l': -30 rad is more than a full turn (2 pi rad): looks like degrees: add `# units: deg` (2 of 4 rows)");
   // A knee column in degrees that fits the range once read as degrees gets the hint too.
   w.clear();
   parse_trajectory("time,knee_l\n0,0\n1,40\n", "walk.csv", std::nullopt, &model, &w);

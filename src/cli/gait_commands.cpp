@@ -9,6 +9,7 @@
 #include "analysis/gait.hpp"
 #include "cli/examples_folder.hpp"
 #include "cli/flag_names.hpp"
+#include "cli/model_warnings.hpp"
 #include "core/input_error.hpp"
 #include "model/model.hpp"
 #include "report/results_folder.hpp"
@@ -41,7 +42,7 @@ std::string plan_name(const GaitArgs& args) {
 int cmd_gait(const GaitArgs& args) {
   const std::filesystem::path model_file =
       args.model.empty() ? paper_model_file() : std::filesystem::path(args.model);
-  const Model model = load_model(model_file.string());
+  const Model model = load_model_saying_warnings(model_file.string());
   const std::string name = plan_name(args);
   check_results_folder(args.out, {name + ".yaml", name + ".csv"}, args.force,
                        "the files of an earlier plan");
