@@ -23,10 +23,11 @@ foreach(target model scenario trajectory set urdf)
     BIPEDSIM_FUZZ_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(fuzz_targets fuzz_${target})
 
-  # Every input that once crashed a target, run once (tests/fuzz/regressions/<target>/).
+  # Every input that once crashed a target, run once (tests/fuzz/regressions/<target>/). Its own
+  # work folder: run_fuzzer.sh empties the folder it is given, and ctest -j runs both tests at once.
   add_test(NAME FuzzRegressions.${target}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${target}>
-      regressions ${CMAKE_CURRENT_BINARY_DIR}/work/${target}
+      regressions ${CMAKE_CURRENT_BINARY_DIR}/work/${target}_regressions
       ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target} ${seeds_${target}})
   # Fuzzing for a bounded time from the seeds; a crash, hang (> 10 s an input), leak, sanitizer
   # report or more than 2.5 GB fails the test and leaves the input in work/<target>/artifacts/.
