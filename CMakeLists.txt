@@ -44,6 +44,10 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmat
 find_package(NLopt REQUIRED)  # derivative-free optimizers of the PID auto-tuning (src/analysis/tuning)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # frames of the animation (src/report)
+# The studio's HTTP server (src/studio). Debian's cpp-httplib is a compiled library built with
+# OpenSSL, zlib and Brotli: its .pc file's defines (CPPHTTPLIB_OPENSSL_SUPPORT, ...) must be kept,
+# or httplib.h's classes would not match the library's. The studio serves plain HTTP.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)  # the run's progress bar watches the log from a thread
 find_package(OpenMP REQUIRED)   # sweeps run their variants on every core (src/analysis/sweep)
 # Sweeps shared among Open MPI ranks (mpirun); without it a sweep runs in one process.

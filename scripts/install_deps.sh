@@ -12,6 +12,7 @@ packages=(
   clang libclang-rt-14-dev libomp-14-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   liburdfdom-dev
+  libcpp-httplib-dev  # the studio's HTTP server (src/studio)
 )
 missing=()
 for p in "${packages[@]}"; do

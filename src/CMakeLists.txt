@@ -13,7 +13,9 @@
 #   scenario   a run of a robot: scenario files, the robot system, the runner   (contact sim)
 #   analysis   tuning, gaits, optimization, sweeps, passive walkers             (scenario)
 #   report     figures, animation, the HTML report                              (scenario)
-#   cli, python: the command line (an executable) and the Python module, on top.
+#   studio     the local web server: the page and its JSON API                  (analysis report)
+#   cli, python: the command line (an executable; it registers the studio's command) and the
+#              Python module, on top.
 #
 # Packages are PUBLIC only where a layer's headers include them.
 
@@ -54,6 +56,8 @@ if(BIPEDSIM_MPI)
     COMPILE_DEFINITIONS BIPEDSIM_HAVE_MPI=1)
 endif()
 bipedsim_layer(report PUBLIC bipedsim_scenario PkgConfig::CAIRO PRIVATE Threads::Threads)
+# cpp-httplib is PUBLIC: studio/server.hpp holds an httplib::Server.
+bipedsim_layer(studio PUBLIC bipedsim_analysis bipedsim_report PkgConfig::HTTPLIB Threads::Threads)
 
 # bipedsim::bipedsim: every layer, one name for users (installed as the package's target).
 add_library(bipedsim_all INTERFACE)
@@ -63,7 +67,7 @@ add_library(bipedsim::bipedsim ALIAS bipedsim_all)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(bipedsim ${cli_sources})
-target_link_libraries(bipedsim PRIVATE bipedsim_analysis bipedsim_report CLI11::CLI11)
+target_link_libraries(bipedsim PRIVATE bipedsim_analysis bipedsim_report bipedsim_studio CLI11::CLI11)
 # At the build tree's top (build/bipedsim), where the README's commands and docs run it.
 set_target_properties(bipedsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(bipedsim PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}"

@@ -194,4 +194,24 @@ Json friction_json(const FrictionRig& rig, const FrictionRigResult& r,
   return j;
 }
 
+Json tune_json(const RigRun<ServoRig, ServoRigResult>& run, const ServoRequirements& q,
+               const FrequencyResponse& f) {
+  Json j = servo_json(run.rig, run.result, q);
+  j["frequency_response"] = to_json(f);
+  if (run.report) j["auto"] = to_json(*run.report);
+  return j;
+}
+
+Json tune_json(const RigRun<GroundRig, GroundRigResult>& run, const GroundRequirements& q) {
+  Json j = ground_json(run.rig, run.result, q);
+  if (run.report) j["auto"] = to_json(*run.report);
+  return j;
+}
+
+Json tune_json(const RigRun<FrictionRig, FrictionRigResult>& run, const FrictionRequirements& q) {
+  Json j = friction_json(run.rig, run.result, q);
+  if (run.report) j["auto"] = to_json(*run.report);
+  return j;
+}
+
 }  // namespace bipedsim

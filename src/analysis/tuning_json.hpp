@@ -24,4 +24,12 @@ Json ground_json(const GroundRig& rig, const GroundRigResult& r, const GroundReq
 Json friction_json(const FrictionRig& rig, const FrictionRigResult& r,
                    const FrictionRequirements& q);
 
+/// Exactly what `bipedsim tune RIG --json` prints for a run (run_or_tune): the rig's object
+/// above, the servo's frequency_response (of `f`, servo_frequency_response(run.rig)) and, when
+/// --auto searched, "auto".
+Json tune_json(const RigRun<ServoRig, ServoRigResult>& run, const ServoRequirements& q,
+               const FrequencyResponse& f);
+Json tune_json(const RigRun<GroundRig, GroundRigResult>& run, const GroundRequirements& q);
+Json tune_json(const RigRun<FrictionRig, FrictionRigResult>& run, const FrictionRequirements& q);
+
 }  // namespace bipedsim

@@ -27,6 +27,7 @@
 #include "cli/optimize_commands.hpp"
 #include "cli/passive_commands.hpp"
 #include "cli/report_commands.hpp"
+#include "cli/studio_command.hpp"
 #include "cli/sweep_commands.hpp"
 #include "cli/tune_commands.hpp"
 #include "cli/urdf_commands.hpp"
@@ -421,6 +422,7 @@ int main_impl(int argc, char** argv) {
   register_passive_command(app, set_action);         // passive
   register_sweep_command(app, set_action);           // sweep
   register_optimize_command(app, set_action);        // optimize
+  register_studio_command(app, set_action);          // studio
 
   try {
     app.parse(argc, argv);

@@ -235,10 +235,7 @@ int run_servo(ServoArgs& a) {
   const auto checks = check(result, req);
   const bool json = a.output.json;
   if (json) {
-    Json j = servo_json(rig, result, req);
-    j["frequency_response"] = to_json(freq);
-    if (report) j["auto"] = to_json(*report);
-    std::cout << j.dump(2) << "\n";
+    std::cout << tune_json(run, req, freq).dump(2) << "\n";
   } else {
     if (report) print_auto(*report);
     fmt::print("servo rig: pendulum {:g} kg at {:g} m, hanging at rest, step {:g} rad at t = 0+\n",
@@ -354,9 +351,7 @@ int run_ground(GroundArgs& a) {
   const auto checks = check(result, req);
   const bool json = a.output.json;
   if (json) {
-    Json j = ground_json(rig, result, req);
-    if (report) j["auto"] = to_json(*report);
-    std::cout << j.dump(2) << "\n";
+    std::cout << tune_json(run, req).dump(2) << "\n";
   } else {
     if (report) print_auto(*report);
     fmt::print("ground rig: one body {:g} kg, one contact point, dropped from {:g} m at rest ({} ground)\n",
@@ -452,9 +447,7 @@ int run_friction(FrictionArgs& a) {
   const auto checks = check(result, req);
   const bool json = a.output.json;
   if (json) {
-    Json j = friction_json(rig, result, req);
-    if (report) j["auto"] = to_json(*report);
-    std::cout << j.dump(2) << "\n";
+    std::cout << tune_json(run, req).dump(2) << "\n";
   } else {
     if (report) print_auto(*report);
     fmt::print("friction rig: one body {:g} kg standing on the ground, pushed by {:g} N along x "

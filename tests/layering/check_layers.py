@@ -15,8 +15,8 @@ import sys
 from pathlib import Path
 
 # The order, bottom to top (README "Layout", src/CMakeLists.txt): what each layer may include
-# besides itself. Layers on one rung (control and sim; analysis and report; cli, python and
-# studio) do not see each other.
+# besides itself. Layers on one rung (control and sim; analysis and report; python and studio)
+# do not see each other; cli sees studio, whose command it registers.
 BELOW = {
     "core": [],
     "io": ["core"],
@@ -31,6 +31,7 @@ BELOW["analysis"] = BELOW["scenario"] + ["scenario"]
 BELOW["report"] = BELOW["scenario"] + ["scenario"]
 for top in ("cli", "python", "studio"):
     BELOW[top] = BELOW["analysis"] + ["analysis", "report"]
+BELOW["cli"] = BELOW["cli"] + ["studio"]
 
 # The heavy packages and the one layer that links each (a prefix of the CMake target's name).
 # Those marked required must be linked by it; MPI is optional (BIPEDSIM_MPI).
@@ -41,6 +42,7 @@ HEAVY_PACKAGES = {
     "MPI::": ("analysis", False),
     "PkgConfig::CAIRO": ("report", True),
     "PkgConfig::URDFDOM": ("model", True),
+    "PkgConfig::HTTPLIB": ("studio", True),
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')

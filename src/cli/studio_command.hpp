@@ -1,0 +1,12 @@
+#pragma once
+// `bipedsim studio [SCENARIO] [--workspace DIR] [--port N] [--host ADDR] [--no-open]`: the local
+// web server of src/studio (docs/studio.md) until Ctrl-C.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace bipedsim {
+
+void register_studio_command(CLI::App& app, std::function<void(std::function<int()>)> set_action);
+
+}  // namespace bipedsim

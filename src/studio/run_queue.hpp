@@ -1,0 +1,72 @@
+#pragma once
+// The studio's scenario runs: each a job run by run_scenario (the function `bipedsim run` calls)
+// into its own folder, log.csv and summary.json as the command writes them. At most
+// kRunningAtOnce run at a time, the others wait in order; more than kMaxQueued waiting is
+// refused (429). A run is cancelled through run_scenario's interrupt flag, so its files are
+// written whole up to where it stopped; shutdown() cancels every run and waits for them.
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "scenario/scenario.hpp"
+
+namespace bipedsim::studio {
+
+inline constexpr int kRunningAtOnce = 2;
+inline constexpr std::size_t kMaxQueued = 16;
+
+enum class RunState { queued, running, done, failed };
+const char* to_string(RunState state);
+
+/// What GET /api/runs/ID says.
+struct RunStatus {
+  RunState state = RunState::queued;
+  double progress = 0.0;  ///< 0..1: simulated time over the scenario's duration
+  std::string error;      ///< failed: why (the library's message); empty otherwise
+  std::filesystem::path folder;
+  bool cancelled = false;
+};
+
+class RunQueue {
+ public:
+  RunQueue();
+  ~RunQueue();  ///< shutdown()
+  RunQueue(const RunQueue&) = delete;
+  RunQueue& operator=(const RunQueue&) = delete;
+
+  /// Queues a loaded scenario to run into runs_root/ID (made when it starts); returns ID (16
+  /// hex characters). Throws Refusal(429) when kMaxQueued runs already wait, Refusal(503) after
+  /// shutdown.
+  std::string submit(Scenario scenario, std::vector<Override> overrides,
+                     const std::filesystem::path& runs_root);
+  /// nullopt for an unknown id.
+  std::optional<RunStatus> status(const std::string& id) const;
+  /// Cancels a queued or running run (a running one stops at its next output sample and keeps
+  /// its files, summary.json saying interrupted: true). False for an unknown id.
+  bool cancel(const std::string& id);
+  /// Cancels every run, waits for the running ones to finish writing, stops the workers.
+  void shutdown();
+
+ private:
+  struct Job;
+  void work();
+  void run(Job& job);
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::map<std::string, std::shared_ptr<Job>> jobs_;
+  std::deque<std::shared_ptr<Job>> waiting_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace bipedsim::studio

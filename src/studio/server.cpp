@@ -1,0 +1,235 @@
+#include "studio/server.hpp"
+
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <functional>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "core/input_error.hpp"
+#include "io/csv.hpp"
+#include "report/figure_data.hpp"
+#include "studio/index_page.hpp"
+#include "studio/request_checks.hpp"
+#include "studio/tune_api.hpp"
+#include "studio/workspace_api.hpp"
+
+namespace bipedsim::studio {
+namespace fs = std::filesystem;
+namespace {
+
+using Request = httplib::Request;
+using Response = httplib::Response;
+
+void send_json(Response& res, int status, const Json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void send_error(Response& res, int status, const std::string& message) {
+  send_json(res, status, Json{{"error", message}});
+}
+
+// A handler whose Refusals, InputErrors (the library's: 400) and other errors (500) become
+// {"error": what()}; what it returns is the 200 body unless it set another status.
+httplib::Server::Handler json_handler(std::function<Json(const Request&, Response&)> body) {
+  return [body = std::move(body)](const Request& req, Response& res) {
+    try {
+      res.status = 200;
+      Json j = body(req, res);
+      send_json(res, res.status, j);
+    } catch (const Refusal& e) {
+      send_error(res, e.status(), e.what());
+    } catch (const InputError& e) {
+      send_error(res, 400, e.what());
+    } catch (const std::exception& e) {
+      send_error(res, 500, fmt::format("internal error: {}", e.what()));
+    }
+  };
+}
+
+std::optional<std::string> param(const Request& req, const char* name) {
+  if (!req.has_param(name)) return std::nullopt;
+  return req.get_param_value(name);
+}
+
+RequestHead head_of(const Request& req) {
+  RequestHead head{req.method, req.path, {}};
+  for (const auto& [key, value] : req.headers) head.headers.emplace(key, value);
+  return head;
+}
+
+// GET /api/runs/ID/log: the columns at the rows that keep every peak (report/figure_data).
+Json log_json(const fs::path& log, const LogQuery& q) {
+  std::vector<std::string> names = q.columns;
+  const bool has_time = std::find(names.begin(), names.end(), "time_s") != names.end();
+  if (!has_time) names.insert(names.begin(), "time_s");
+  const CsvTable table = read_csv_columns(log, names);
+  std::vector<std::vector<double>> series;
+  for (const auto& name : q.columns)
+    if (name != "time_s") series.push_back(table.column(name));
+  const int bins = std::max(1, q.max_points / static_cast<int>(2 + 2 * series.size()));
+  const std::vector<std::size_t> rows = rows_to_draw(table.column("time_s"), series, bins);
+  Json all = columns_json(table, rows);
+  Json j = Json::object();
+  for (const auto& name : q.columns) j[name] = all[name];
+  return j;
+}
+
+}  // namespace
+
+bool loopback_host(const std::string& host) {
+  if (host == "localhost" || host == "::1") return true;
+  in_addr address{};
+  return inet_pton(AF_INET, host.c_str(), &address) == 1 &&
+         (ntohl(address.s_addr) >> 24) == 127;
+}
+
+StudioServer::StudioServer(StudioOptions options) : options_(std::move(options)) {
+  std::error_code error;
+  const fs::path workspace = fs::canonical(options_.workspace, error);
+  if (error || !fs::is_directory(workspace))
+    throw InputError(SourceLocation{"workspace", 0, 0},
+                     fmt::format("'{}' is no folder", options_.workspace.string()));
+  options_.workspace = workspace;
+  if (options_.token.empty()) options_.token = new_token();
+  http_.new_task_queue = [] { return new httplib::ThreadPool(kRequestThreads); };
+  http_.set_payload_max_length(kMaxBodyBytes);
+  http_.set_keep_alive_timeout(2);
+  add_routes();
+  if (options_.port == 0) {
+    port_ = http_.bind_to_any_port(options_.host);
+  } else {
+    port_ = http_.bind_to_port(options_.host, options_.port) ? options_.port : -1;
+  }
+  if (port_ <= 0)
+    throw InputError(SourceLocation{"port", 0, 0},
+                     fmt::format("cannot listen on {} port {}", options_.host, options_.port));
+}
+
+StudioServer::~StudioServer() { stop(); }
+
+std::string StudioServer::url() const {
+  return fmt::format("http://127.0.0.1:{}/?token={}", port_, options_.token);
+}
+
+bool StudioServer::serve() { return http_.listen_after_bind(); }
+
+void StudioServer::stop() {
+  runs_.shutdown();
+  http_.stop();
+}
+
+void StudioServer::add_routes() {
+  http_.set_pre_routing_handler([this](const Request& req, Response& res) {
+    const std::optional<std::string> index_token =
+        req.path == "/" ? param(req, "token") : std::nullopt;
+    try {
+      check_head(head_of(req), Expectations{options_.token, port_}, index_token);
+    } catch (const Refusal& e) {
+      send_error(res, e.status(), e.what());
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http_.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string message =
+        res.status == 413 ? fmt::format("the body is over {} bytes", kMaxBodyBytes)
+        : res.status == 404 ? fmt::format("no such endpoint: {} {}", req.method, req.path)
+                            : fmt::format("HTTP {}", res.status);
+    send_error(res, res.status, message);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  http_.Get("/", [this](const Request& req, Response& res) {
+    if (const auto token = param(req, "token"))
+      res.set_header("Set-Cookie", fmt::format("{}={}; HttpOnly; SameSite=Strict; Path=/",
+                                               kTokenCookie, *token));
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(index_page_html(options_.initial_path), "text/html; charset=utf-8");
+  });
+  http_.Get("/api/health", json_handler([this](const Request&, Response&) {
+    return Json{{"ok", true}, {"version", options_.version}};
+  }));
+  http_.Post(R"(/api/tune/([a-z_]+))", json_handler([](const Request& req, Response&) {
+    return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));
+  }));
+  add_run_routes();
+  add_file_routes();
+}
+
+void StudioServer::add_run_routes() {
+  http_.Post("/api/runs", json_handler([this](const Request& req, Response& res) {
+    const RunRequest r = parse_run_request(parse_json_body(req.body));
+    std::vector<Override> overrides;
+    for (const auto& [key, value] : r.sets) {
+      if (key.rfind("limits.", 0) == 0)
+        throw Refusal(403, fmt::format("set.{}: the studio keeps the scenario's limits", key));
+      overrides.push_back(Override{key, value});
+    }
+    const fs::path& ws = options_.workspace;
+    Scenario scenario = r.scenario_path
+                            ? load_scenario(confine(ws, *r.scenario_path), overrides)
+                            : load_scenario_from_string(*r.scenario_text,
+                                                        (ws / "scenario_text.yaml").string(), overrides);
+    for (const fs::path& used : {scenario.model_path, scenario.trajectory_path})
+      if (!used.empty() && !inside_workspace(ws, used))
+        throw Refusal(403, fmt::format("the scenario uses '{}', outside the workspace", used.string()));
+    const std::string id = runs_.submit(std::move(scenario), overrides, ws / "results" / "studio");
+    res.status = 202;
+    return Json{{"id", id}};
+  }));
+  const auto status_of = [this](const Request& req) {
+    const auto s = runs_.status(req.matches[1].str());
+    if (!s) throw Refusal(404, fmt::format("no run '{}'", req.matches[1].str()));
+    return *s;
+  };
+  http_.Get(R"(/api/runs/([0-9a-f]+))", json_handler([status_of](const Request& req, Response&) {
+    const RunStatus s = status_of(req);
+    Json j{{"state", to_string(s.state)}, {"progress", s.progress}};
+    if (!s.error.empty()) j["error"] = s.error;
+    return j;
+  }));
+  const auto finished_file = [status_of](const Request& req, const char* name) {
+    const RunStatus s = status_of(req);
+    const fs::path file = s.folder / name;
+    if (s.state == RunState::queued || s.state == RunState::running || !fs::exists(file))
+      throw Refusal(409, fmt::format("run '{}' has no {} ({})", req.matches[1].str(), name,
+                                     to_string(s.state)));
+    return file;
+  };
+  http_.Get(R"(/api/runs/([0-9a-f]+)/summary)", json_handler([finished_file](const Request& req, Response&) {
+    return read_run_summary(finished_file(req, "summary.json"));
+  }));
+  http_.Get(R"(/api/runs/([0-9a-f]+)/log)", json_handler([finished_file](const Request& req, Response&) {
+    const LogQuery q = parse_log_query(param(req, "columns"), param(req, "max_points"));
+    return log_json(finished_file(req, "log.csv"), q);
+  }));
+  http_.Delete(R"(/api/runs/([0-9a-f]+))", json_handler([this](const Request& req, Response&) {
+    if (!runs_.cancel(req.matches[1].str()))
+      throw Refusal(404, fmt::format("no run '{}'", req.matches[1].str()));
+    return Json{{"cancelled", true}};
+  }));
+}
+
+void StudioServer::add_file_routes() {
+  const auto path_param = [this](const Request& req) {
+    return confine(options_.workspace, param(req, "path").value_or("."));
+  };
+  http_.Get("/api/files", json_handler([this, path_param](const Request& req, Response&) {
+    return list_folder(options_.workspace, path_param(req));
+  }));
+  http_.Put("/api/files", json_handler([this, path_param](const Request& req, Response&) {
+    if (!req.has_param("path")) throw Refusal(400, "path: expected the file to write (?path=FILE)");
+    check_text_body(req.body);
+    return save_file(options_.workspace, path_param(req), req.body);
+  }));
+  http_.Get("/api/model", json_handler([this, path_param](const Request& req, Response&) {
+    if (!req.has_param("path")) throw Refusal(400, "path: expected a model file (?path=FILE)");
+    return model_json(options_.workspace, path_param(req));
+  }));
+}
+
+}  // namespace bipedsim::studio

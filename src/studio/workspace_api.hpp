@@ -1,0 +1,31 @@
+#pragma once
+// The workspace's files as the studio serves them (docs/studio.md): listings, a model to draw,
+// saving a file. Paths are already confined (request_checks.hpp: confine); errors are Refusals
+// (404 for what does not exist) or the library's InputErrors (a model that does not load).
+#include <filesystem>
+#include <string>
+
+#include "io/json.hpp"
+
+namespace bipedsim::studio {
+
+/// GET /api/files?path=DIR: {"path", "entries": [{"name", "kind", "size"}]}, entries sorted by
+/// name; kind is folder, run (a folder with summary.json), scenario, model, trajectory, log,
+/// json or other; size in bytes (0 for folders). Entries that are symlinks leading out of the
+/// workspace are left out.
+Json list_folder(const std::filesystem::path& workspace, const std::filesystem::path& folder);
+
+/// GET /api/model?path=FILE: the model file's bodies, joints and points (what the page draws:
+/// shapes in body frames, joint origins in parent frames), its total mass and the plausibility
+/// warnings (model/plausibility.hpp). Throws InputError when the file does not load.
+Json model_json(const std::filesystem::path& workspace, const std::filesystem::path& file);
+
+/// PUT /api/files?path=FILE: writes `text` through FILE.partial and a rename, after parsing a
+/// .yaml/.yml file as what it is (a model: it has bodies:, loaded as `bipedsim` loads one; a
+/// scenario: it has model:, loaded with its model and trajectory) and a .csv as CSV. Returns
+/// {"path", "bytes", "kind"}. Refusal(400) for another extension; InputError for text the
+/// library refuses (then nothing is written).
+Json save_file(const std::filesystem::path& workspace, const std::filesystem::path& file,
+               const std::string& text);
+
+}  // namespace bipedsim::studio
