@@ -86,6 +86,7 @@ TEST_F(StudioSecurityTest, BigBodiesAndBadJsonAreRefused) {
   EXPECT_EQ(status_of(bad), 400);
   EXPECT_NE(body(bad)["error"].get<std::string>().find("no JSON"), std::string::npos);
   EXPECT_EQ(status_of(c.Post("/api/tune/servo", "[1, 2]", "application/json")), 400);
+  EXPECT_EQ(status_of(c.Post("/api/tune/servo", R"({"kp": 1e500})", "application/json")), 400);
   EXPECT_EQ(status_of(c.Post("/api/runs", R"({"scenario": 3})", "application/json")), 400);
   EXPECT_EQ(status_of(c.Post("/api/runs", R"({"scenario": "scenarios/paper_walk.yaml",
       "set": {"limits.max_steps": 1e12}})", "application/json")), 403);

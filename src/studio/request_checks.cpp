@@ -147,7 +147,7 @@ Json parse_json_body(std::string_view body) {
   Json parsed;
   try {
     parsed = Json::parse(body.begin(), body.end());
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number like 1e500
     throw Refusal(400, fmt::format("the body is no JSON: {}", e.what()));
   }
   if (!parsed.is_object()) throw Refusal(400, "the body must be a JSON object");

@@ -13,11 +13,16 @@ set(seeds_set ${CMAKE_CURRENT_SOURCE_DIR}/seeds/set)
 # The examples exported by `bipedsim export urdf`, and the URDF test files (a ROS-style leg, bad
 # axes and joints, broken XML).
 set(seeds_urdf ${CMAKE_CURRENT_SOURCE_DIR}/seeds/urdf ${PROJECT_SOURCE_DIR}/tests/data/urdf)
+# Requests to the studio: a tune, a run, a path with '..', a foreign PUT.
+set(seeds_studio_request ${CMAKE_CURRENT_SOURCE_DIR}/seeds/studio_request)
 
 add_custom_target(fuzz_targets)
-foreach(target model scenario trajectory set urdf)
+foreach(target model scenario trajectory set urdf studio_request)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bipedsim_all)
+  if(target STREQUAL "studio_request")
+    target_link_libraries(fuzz_${target} PRIVATE bipedsim_studio)  # not part of bipedsim_all
+  endif()
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${target} PRIVATE
     BIPEDSIM_FUZZ_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
