@@ -46,7 +46,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/guide.cmake)  # docs/guide.md's commands (te
 
 # The layers of src/ (tests/layering/check_layers.py): no include of a layer above or beside a
 # file's own, each layer's library links what its files include, and each heavy package (SUNDIALS,
-# NLopt, OpenMP, MPI, Cairo, urdfdom) is linked by its one layer alone. The second test runs the
+# NLopt, OpenMP, MPI, Cairo, urdfdom, cpp-httplib) is linked by its one layer alone. The second test runs the
 # same check on a tree with an upward include and a package linked by the wrong layer, which it
 # must name.
 get_property(layers GLOBAL PROPERTY BIPEDSIM_LAYERS)
