@@ -77,6 +77,46 @@ TEST_F(StudioSecurityTest, PathsStayInsideTheWorkspace) {
   for (const auto& e : body(listing)["entries"]) EXPECT_NE(e["name"], "link_out");
 }
 
+// A scenario's model and trajectory are confined before any is opened: files outside whose text
+// would make a distinctive error are refused with 403, and their text is not quoted.
+TEST_F(StudioSecurityTest, AScenarioNamingFilesOutsideIsRefusedBeforeTheyAreRead) {
+  const fs::path outside = cli_test::temp_dir("studio_security_test", "outside_files");
+  std::ofstream(outside / "model.yaml") << "name: secret\nbodies: SECRET_BODIES_7f3a\n";
+  std::ofstream(outside / "walk.csv") << "time_s,SECRET_TRAJ_9c1d\n0,0\n";
+  fs::create_symlink(outside / "model.yaml", workspace_ / "models" / "link.yaml");
+  const std::string model_out = (outside / "model.yaml").string();
+  const std::string walk_out = (outside / "walk.csv").string();
+  const std::string up = "../" + outside.filename().string();  // from the workspace's root
+  const std::string inside = "model: models/triple_pendulum.yaml\nduration_s: 0.1\n";
+  std::ofstream(workspace_ / "scenarios" / "uses_outside.yaml")
+      << "model: ../" << up << "/model.yaml\nduration_s: 1\n";
+  const std::vector<Json> requests = {
+      {{"scenario_text", "model: " + model_out + "\nduration_s: 1\n"}},
+      {{"scenario_text", "model: " + up + "/model.yaml\nduration_s: 1\n"}},
+      {{"scenario_text", "model: models/link.yaml\nduration_s: 1\n"}},
+      {{"scenario_text", inside}, {"set", {{"model", model_out}}}},
+      {{"scenario_text", inside + "trajectory: {file: " + walk_out + "}\n"}},
+      {{"scenario_text", inside}, {"set", {{"trajectory.file", up + "/walk.csv"}}}},
+      {{"scenario", "scenarios/uses_outside.yaml"}},
+  };
+  auto c = client();
+  for (const Json& request : requests) {
+    const auto r = c.Post("/api/runs", json_text(request), "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 403) << request.dump() << " -> " << r->body;
+    EXPECT_EQ(r->body.find("SECRET"), std::string::npos) << r->body;
+  }
+  const auto saved = c.Put("/api/files?path=scenarios/saved.yaml",
+                           "model: " + model_out + "\nduration_s: 1\n", "text/plain");
+  ASSERT_TRUE(saved);
+  EXPECT_EQ(saved->status, 403);
+  EXPECT_EQ(saved->body.find("SECRET"), std::string::npos) << saved->body;
+  EXPECT_FALSE(fs::exists(workspace_ / "scenarios" / "saved.yaml"));
+  const auto fine = c.Post("/api/runs", json_text(Json{{"scenario_text", inside}}), "application/json");
+  ASSERT_TRUE(fine);
+  EXPECT_EQ(fine->status, 202) << fine->body;
+}
+
 TEST_F(StudioSecurityTest, BigBodiesAndBadJsonAreRefused) {
   auto c = client();
   const std::string big(studio::kMaxBodyBytes + 1, ' ');
@@ -180,6 +220,16 @@ TEST(StudioChecks, PathsAreConfinedComponentByComponent) {
   EXPECT_EQ(studio::cookie_value("a=1; studio_token=xyz ;b=2", "studio_token"), "xyz");
   EXPECT_EQ(studio::new_token().size(), 32u);
   EXPECT_NE(studio::new_token(), studio::new_token());
+}
+
+// The files as load_scenario would resolve them, with the overrides, none of them opened.
+TEST(StudioChecks, ScenarioFilesAreResolvedWithoutOpeningThem) {
+  const ScenarioFiles files = scenario_files("model: ../m.yaml\ntrajectory: {file: w.csv}\n",
+                                             "/no/such/s.yaml", {{"trajectory.file", "/x/t.csv"}});
+  EXPECT_EQ(files.model, fs::path("/no/m.yaml"));
+  EXPECT_EQ(files.trajectory, fs::path("/x/t.csv"));
+  EXPECT_TRUE(scenario_files("duration_s: 1\nmodel: {a: 1}\n", "s.yaml").model.empty());
+  EXPECT_THROW(scenario_files("x", "s.yaml", {{"no_such_key", "1"}}), InputError);
 }
 
 TEST(StudioCommand, SigintWithARunInFlightExitsZeroAndLeavesNoPartialFiles) {

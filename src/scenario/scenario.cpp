@@ -133,4 +133,19 @@ Scenario load_scenario_from_string(const std::string& yaml_text, const std::stri
   return parse(yaml_text, file_name, overrides);
 }
 
+ScenarioFiles scenario_files(const std::string& yaml_text, const std::string& file_name,
+                             const std::vector<Override>& overrides) {
+  const YAML::Node root = tree_with_overrides(yaml_text, file_name, overrides);
+  ScenarioFiles files;
+  if (!root.IsMap()) return files;
+  // root is const: operator[] looks up without inserting (a missing key: !IsDefined()).
+  if (const YAML::Node model = root["model"]; model.IsDefined() && model.IsScalar())
+    files.model = resolve(file_name, model.Scalar());
+  if (const YAML::Node trajectory = root["trajectory"]; trajectory.IsDefined() && trajectory.IsMap()) {
+    if (const YAML::Node file = trajectory["file"]; file.IsDefined() && file.IsScalar())
+      files.trajectory = resolve(file_name, file.Scalar());
+  }
+  return files;
+}
+
 }  // namespace bipedsim

@@ -113,4 +113,16 @@ Scenario load_scenario(const std::filesystem::path& path,
 Scenario load_scenario_from_string(const std::string& yaml_text, const std::string& file_name,
                                    const std::vector<Override>& overrides = {});
 
+/// The files a scenario's text names, resolved as load_scenario resolves them: `model:` and
+/// `trajectory.file` after the overrides, against the folder of `file_name`; empty where the key
+/// is absent or not a text. Opens no file. Why: a caller that confines what may be read (the
+/// studio's workspace) checks these before load_scenario opens them. Throws InputError for text
+/// that is no YAML or an override whose key is no key of the format.
+struct ScenarioFiles {
+  std::filesystem::path model;
+  std::filesystem::path trajectory;
+};
+ScenarioFiles scenario_files(const std::string& yaml_text, const std::string& file_name,
+                             const std::vector<Override>& overrides = {});
+
 }  // namespace bipedsim

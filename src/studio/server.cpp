@@ -170,13 +170,10 @@ void StudioServer::add_run_routes() {
       overrides.push_back(Override{key, value});
     }
     const fs::path& ws = options_.workspace;
-    Scenario scenario = r.scenario_path
-                            ? load_scenario(confine(ws, *r.scenario_path), overrides)
-                            : load_scenario_from_string(*r.scenario_text,
-                                                        (ws / "scenario_text.yaml").string(), overrides);
-    for (const fs::path& used : {scenario.model_path, scenario.trajectory_path})
-      if (!used.empty() && !inside_workspace(ws, used))
-        throw Refusal(403, fmt::format("the scenario uses '{}', outside the workspace", used.string()));
+    Scenario scenario =
+        r.scenario_path ? load_confined_scenario(ws, confine(ws, *r.scenario_path), overrides)
+                        : load_confined_scenario(ws, *r.scenario_text, ws / "scenario_text.yaml",
+                                                 overrides);
     const std::string id = runs_.submit(std::move(scenario), overrides, ws / "results" / "studio");
     res.status = 202;
     return Json{{"id", id}};

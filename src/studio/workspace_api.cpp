@@ -160,6 +160,24 @@ Json model_json(const fs::path& workspace, const fs::path& file) {
   return j;
 }
 
+Scenario load_confined_scenario(const fs::path& workspace, const std::string& text,
+                                const fs::path& file, const std::vector<Override>& overrides) {
+  const ScenarioFiles files = scenario_files(text, file.string(), overrides);
+  const std::pair<const char*, const fs::path&> named[] = {{"model", files.model},
+                                                           {"trajectory.file", files.trajectory}};
+  for (const auto& [key, used] : named)
+    if (!used.empty() && !inside_workspace(workspace, used))
+      throw Refusal(403, fmt::format("{}: '{}' is outside the workspace", key, used.string()));
+  return load_scenario_from_string(text, file.string(), overrides);
+}
+
+Scenario load_confined_scenario(const fs::path& workspace, const fs::path& file,
+                                const std::vector<Override>& overrides) {
+  const std::string text =
+      read_input_file(file, "the scenario file", "a YAML scenario file", kMaxYamlFileBytes);
+  return load_confined_scenario(workspace, text, file, overrides);
+}
+
 Json save_file(const fs::path& workspace, const fs::path& file, const std::string& text) {
   const std::string ext = file.extension().string();
   const std::string name = workspace_relative(workspace, file);
@@ -167,7 +185,7 @@ Json save_file(const fs::path& workspace, const fs::path& file, const std::strin
   if (ext == ".yaml" || ext == ".yml") {
     kind = yaml_kind(text, name);
     if (kind == "model") (void)load_model_from_string(text, name);
-    else if (kind == "scenario") (void)load_scenario_from_string(text, file.string());
+    else if (kind == "scenario") (void)load_confined_scenario(workspace, text, file);
     else throw Refusal(400, fmt::format("{}: expected a model (with bodies:) or a scenario (with model:)", name));
   } else if (ext == ".csv") {
     kind = "trajectory";

@@ -4,8 +4,10 @@
 // (404 for what does not exist) or the library's InputErrors (a model that does not load).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/json.hpp"
+#include "scenario/scenario.hpp"
 
 namespace bipedsim::studio {
 
@@ -20,9 +22,21 @@ Json list_folder(const std::filesystem::path& workspace, const std::filesystem::
 /// warnings (model/plausibility.hpp). Throws InputError when the file does not load.
 Json model_json(const std::filesystem::path& workspace, const std::filesystem::path& file);
 
+/// The scenario `text` (named `file`, whose folder resolves its paths) loaded with `overrides`,
+/// after its model and trajectory files (scenario_files: the keys and the overrides) are found
+/// in the workspace: Refusal(403) before any of them is opened otherwise. InputError for a
+/// scenario the library refuses.
+Scenario load_confined_scenario(const std::filesystem::path& workspace, const std::string& text,
+                                const std::filesystem::path& file,
+                                const std::vector<Override>& overrides = {});
+/// The same for the scenario file `file` (confined already).
+Scenario load_confined_scenario(const std::filesystem::path& workspace,
+                                const std::filesystem::path& file,
+                                const std::vector<Override>& overrides = {});
+
 /// PUT /api/files?path=FILE: writes `text` through FILE.partial and a rename, after parsing a
 /// .yaml/.yml file as what it is (a model: it has bodies:, loaded as `bipedsim` loads one; a
-/// scenario: it has model:, loaded with its model and trajectory) and a .csv as CSV. Returns
+/// scenario: it has model:, loaded by load_confined_scenario) and a .csv as CSV. Returns
 /// {"path", "bytes", "kind"}. Refusal(400) for another extension; InputError for text the
 /// library refuses (then nothing is written).
 Json save_file(const std::filesystem::path& workspace, const std::filesystem::path& file,
