@@ -40,6 +40,7 @@ class StudioTest : public ::testing::Test {
     studio::StudioOptions options;
     options.workspace = workspace_;
     options.version = "test";
+    configure(options);
     server_ = std::make_unique<studio::StudioServer>(options);
     serving_ = std::thread([this] { server_->serve(); });
     for (int i = 0; i < 200 && !client().Get("/api/health"); ++i)
@@ -50,6 +51,8 @@ class StudioTest : public ::testing::Test {
     serving_.join();
   }
   virtual std::string program() const { return "studio_test"; }
+  /// Options beyond the workspace and version, for a test's own server.
+  virtual void configure(studio::StudioOptions&) const {}
 
   /// A client sending the token (a new one a call: a client a thread).
   httplib::Client client() const {
@@ -74,6 +77,11 @@ class StudioTest : public ::testing::Test {
     }
     return Json{{"state", "timed out"}};
   }
+
+  /// The paper's walk with a fine fixed step: several seconds of wall time, for runs watched or
+  /// cancelled while they run.
+  static constexpr const char* kSlowRun =
+      R"({"scenario": "scenarios/paper_walk.yaml", "set": {"integrator": "{type: rk4, dt_s: 5.0e-6}"}})";
 
   fs::path workspace_;
   std::unique_ptr<studio::StudioServer> server_;

@@ -143,14 +143,13 @@ TEST_F(StudioSecurityTest, UnknownRunsAre404AndAFullQueueIs429) {
   int refused = 0;
   const std::size_t tries = studio::kRunningAtOnce + studio::kMaxQueued + 3;
   for (std::size_t i = 0; i < tries; ++i) {
-    const auto r = c.Post("/api/runs", R"({"scenario": "scenarios/paper_walk.yaml"})", "application/json");
+    const auto r = c.Post("/api/runs", kSlowRun, "application/json");  // still running when cancelled
     if (status_of(r) == 202) ids.push_back(body(r)["id"]);
     else if (status_of(r) == 429) ++refused;
   }
-  // Two run (or have just ended), sixteen wait; the rest are refused.
-  EXPECT_GE(refused, 1);
-  EXPECT_LE(ids.size(), tries - 1);
-  EXPECT_GE(ids.size(), studio::kMaxQueued);
+  // Two run, sixteen wait; the rest are refused.
+  EXPECT_EQ(refused, 3);
+  EXPECT_EQ(ids.size(), studio::kRunningAtOnce + studio::kMaxQueued);
   const auto queued = c.Get(("/api/runs/" + ids.back()).c_str());
   EXPECT_EQ(body(queued)["state"], "queued");
   EXPECT_EQ(status_of(c.Get(("/api/runs/" + ids.back() + "/summary").c_str())), 409);

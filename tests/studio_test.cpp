@@ -219,6 +219,36 @@ TEST_F(StudioTest, ACancelledRunKeepsWholeFilesAndSaysSo) {
     EXPECT_NE(e.path().extension(), ".partial") << e.path();
 }
 
+class StudioClientTimeoutTest : public StudioTest {
+  void configure(studio::StudioOptions& options) const override { options.client_timeout_s = 0.4; }
+};
+
+// Polled, a run goes on past the timeout; left alone, it is cancelled and keeps whole files.
+TEST_F(StudioClientTimeoutTest, ARunNobodyAsksAboutIsCancelled) {
+  auto c = client();
+  const auto posted = c.Post("/api/runs", kSlowRun, "application/json");
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 202) << posted->body;
+  const std::string id = body(posted)["id"];
+  const std::string url = "/api/runs/" + id;
+  Json s;
+  const auto polled_until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1200);
+  while (std::chrono::steady_clock::now() < polled_until) {
+    s = body(c.Get(url.c_str()));
+    ASSERT_NE(s["state"], "failed") << s.dump();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(s["state"], "running") << s.dump();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  s = body(c.Get(url.c_str()));
+  EXPECT_EQ(s["state"], "failed") << s.dump();
+  EXPECT_EQ(s.value("error", "").rfind("cancelled (no client asked about it for 0.4 s): ", 0), 0u)
+      << s.dump();
+  const fs::path summary = workspace_ / "results" / "studio" / id / "summary.json";
+  ASSERT_TRUE(fs::exists(summary));
+  EXPECT_TRUE(read_run_summary(summary)["interrupted"].get<bool>());
+}
+
 TEST_F(StudioTest, FilesAreListedModelsDescribedAndSavesValidated) {
   auto c = client();
   const auto list = c.Get("/api/files?path=scenarios");

@@ -32,6 +32,7 @@ struct StudioArgs {
   int port = 0;
   std::string host = "127.0.0.1";
   bool no_open = false;
+  double client_timeout_s = studio::kDefaultClientTimeout_s;
 };
 
 // SCENARIO as the workspace-relative path the page opens; InputError when it lies outside.
@@ -63,6 +64,7 @@ int cmd_studio(const StudioArgs& a) {
   options.host = a.host;
   options.port = a.port;
   options.version = BIPEDSIM_VERSION;
+  options.client_timeout_s = a.client_timeout_s;
   std::error_code error;
   options.initial_path = initial_path(a, fs::canonical(a.workspace, error));
   studio::StudioServer server(options);
@@ -101,6 +103,10 @@ void register_studio_command(CLI::App& app, std::function<void(std::function<int
   sub->add_option("--host", a->host, "Address to listen on (another than loopback: a warning)")
       ->capture_default_str();
   sub->add_flag("--no-open", a->no_open, "Do not open the browser (xdg-open)");
+  sub->add_option("--client-timeout", a->client_timeout_s,
+                  "Cancel a run nobody has asked about for this many seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->callback([a, set_action] { set_action([a] { return cmd_studio(*a); }); });
 }
 

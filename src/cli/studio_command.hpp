@@ -1,6 +1,6 @@
 #pragma once
-// `bipedsim studio [SCENARIO] [--workspace DIR] [--port N] [--host ADDR] [--no-open]`: the local
-// web server of src/studio (docs/studio.md) until Ctrl-C.
+// `bipedsim studio [SCENARIO] [--workspace DIR] [--port N] [--host ADDR] [--no-open]
+// [--client-timeout S]`: the local web server of src/studio (docs/studio.md) until Ctrl-C.
 #include <functional>
 
 #include <CLI/CLI.hpp>

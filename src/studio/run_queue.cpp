@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -17,8 +18,11 @@ struct RunQueue::Job {
   std::vector<Override> overrides;
   std::filesystem::path folder;
   std::atomic<bool> cancel{false};
-  RunState state = RunState::queued;  // under the queue's mutex
+  // Under the queue's mutex:
+  RunState state = RunState::queued;
   std::string error;
+  std::string cancelled_because;  // why it was cancelled, when the studio did it
+  Clock::time_point last_asked;   // submit() or the last status()
 };
 
 const char* to_string(RunState state) {
@@ -31,8 +35,15 @@ const char* to_string(RunState state) {
   return "failed";
 }
 
-RunQueue::RunQueue() {
+RunQueue::RunQueue(double client_timeout_s) : client_timeout_s_(client_timeout_s) {
+  if (!(client_timeout_s > 0))
+    throw std::invalid_argument(fmt::format("client timeout {} s; expected > 0", client_timeout_s));
+  const bool never = client_timeout_s > 1e9;  // also inf; past a duration's range
+  client_timeout_ = never ? Clock::duration::max()
+                          : std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(client_timeout_s));
   for (int i = 0; i < kRunningAtOnce; ++i) workers_.emplace_back([this] { work(); });
+  if (!never) workers_.emplace_back([this] { watch_clients(); });
 }
 
 RunQueue::~RunQueue() { shutdown(); }
@@ -51,13 +62,14 @@ std::string RunQueue::submit(Scenario scenario, std::vector<Override> overrides,
   do job->id = new_token().substr(0, 16);
   while (jobs_.count(job->id));
   job->folder = runs_root / job->id;
+  job->last_asked = Clock::now();
   jobs_[job->id] = job;
   waiting_.push_back(job);
   wake_.notify_one();
   return job->id;
 }
 
-std::optional<RunStatus> RunQueue::status(const std::string& id) const {
+std::optional<RunStatus> RunQueue::status(const std::string& id) {
   std::shared_ptr<Job> job;
   RunStatus s;
   {
@@ -65,6 +77,7 @@ std::optional<RunStatus> RunQueue::status(const std::string& id) const {
     const auto it = jobs_.find(id);
     if (it == jobs_.end()) return std::nullopt;
     job = it->second;
+    job->last_asked = Clock::now();
     s.state = job->state;
     s.error = job->error;
   }
@@ -85,14 +98,31 @@ bool RunQueue::cancel(const std::string& id) {
   std::lock_guard lock(mutex_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return false;
-  Job& job = *it->second;
-  job.cancel.store(true);
-  if (job.state == RunState::queued) {
-    job.state = RunState::failed;
-    job.error = "cancelled before it started";
-    waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), it->second), waiting_.end());
-  }
+  cancel_locked(it->second, "");
   return true;
+}
+
+void RunQueue::cancel_locked(const std::shared_ptr<Job>& job, const std::string& why) {
+  if (job->state == RunState::done || job->state == RunState::failed) return;
+  job->cancel.store(true);
+  if (job->cancelled_because.empty()) job->cancelled_because = why;
+  if (job->state == RunState::queued) {
+    job->state = RunState::failed;
+    job->error = "cancelled before it started" + (why.empty() ? "" : ": " + why);
+    waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), job), waiting_.end());
+  }
+}
+
+void RunQueue::watch_clients() {
+  const auto period = std::clamp<Clock::duration>(client_timeout_ / 4, std::chrono::milliseconds(10),
+                                                  std::chrono::seconds(1));
+  const std::string why = fmt::format("no client asked about it for {} s", client_timeout_s_);
+  std::unique_lock lock(mutex_);
+  while (!wake_watcher_.wait_for(lock, period, [this] { return stopping_; })) {
+    const Clock::time_point now = Clock::now();
+    for (auto& [id, job] : jobs_)
+      if (now - job->last_asked > client_timeout_) cancel_locked(job, why);
+  }
 }
 
 void RunQueue::shutdown() {
@@ -100,16 +130,11 @@ void RunQueue::shutdown() {
     std::lock_guard lock(mutex_);
     if (stopping_ && workers_.empty()) return;
     stopping_ = true;
-    for (auto& [id, job] : jobs_) {
-      job->cancel.store(true);
-      if (job->state == RunState::queued) {
-        job->state = RunState::failed;
-        job->error = "cancelled: the studio stopped";
-      }
-    }
+    for (auto& [id, job] : jobs_) cancel_locked(job, "the studio stopped");
     waiting_.clear();
   }
   wake_.notify_all();
+  wake_watcher_.notify_all();
   for (auto& w : workers_) w.join();  // a running job stops at its next sample, files whole
   workers_.clear();
 }
@@ -136,7 +161,7 @@ void RunQueue::run(Job& job) {
     const RunResult result = run_scenario(job.scenario, job.folder, job.overrides, {}, &job.cancel);
     if (result.sim.interrupted) {
       state = RunState::failed;
-      error = "cancelled: " + result.sim.message;
+      error = result.sim.message;
     }
   } catch (const std::exception& e) {
     state = RunState::failed;
@@ -144,7 +169,10 @@ void RunQueue::run(Job& job) {
   }
   std::lock_guard lock(mutex_);
   job.state = state;
-  job.error = error;
+  const std::string& why = job.cancelled_because;
+  job.error = state == RunState::failed && job.cancel.load()
+                  ? "cancelled" + (why.empty() ? "" : " (" + why + ")") + ": " + error
+                  : error;
 }
 
 }  // namespace bipedsim::studio

@@ -4,7 +4,10 @@
 // kRunningAtOnce run at a time, the others wait in order; more than kMaxQueued waiting is
 // refused (429). A run is cancelled through run_scenario's interrupt flag, so its files are
 // written whole up to where it stopped; shutdown() cancels every run and waits for them.
+// A run whose client is gone is cancelled the same way: one whose status() nobody has asked
+// for client_timeout seconds (queued or running; the page polls while it shows a run).
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -23,6 +26,7 @@ namespace bipedsim::studio {
 
 inline constexpr int kRunningAtOnce = 2;
 inline constexpr std::size_t kMaxQueued = 16;
+inline constexpr double kDefaultClientTimeout_s = 30.0;
 
 enum class RunState { queued, running, done, failed };
 const char* to_string(RunState state);
@@ -38,7 +42,8 @@ struct RunStatus {
 
 class RunQueue {
  public:
-  RunQueue();
+  /// client_timeout_s: a run not asked about for this long is cancelled (> 0; inf: never).
+  explicit RunQueue(double client_timeout_s = kDefaultClientTimeout_s);
   ~RunQueue();  ///< shutdown()
   RunQueue(const RunQueue&) = delete;
   RunQueue& operator=(const RunQueue&) = delete;
@@ -48,8 +53,8 @@ class RunQueue {
   /// shutdown.
   std::string submit(Scenario scenario, std::vector<Override> overrides,
                      const std::filesystem::path& runs_root);
-  /// nullopt for an unknown id.
-  std::optional<RunStatus> status(const std::string& id) const;
+  /// nullopt for an unknown id. Each call is the client's sign of life (client_timeout_s).
+  std::optional<RunStatus> status(const std::string& id);
   /// Cancels a queued or running run (a running one stops at its next output sample and keeps
   /// its files, summary.json saying interrupted: true). False for an unknown id.
   bool cancel(const std::string& id);
@@ -58,15 +63,21 @@ class RunQueue {
 
  private:
   struct Job;
+  using Clock = std::chrono::steady_clock;
   void work();
   void run(Job& job);
+  void watch_clients();
+  void cancel_locked(const std::shared_ptr<Job>& job, const std::string& why);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::map<std::string, std::shared_ptr<Job>> jobs_;
   std::deque<std::shared_ptr<Job>> waiting_;
+  std::condition_variable wake_watcher_;
   bool stopping_ = false;
-  std::vector<std::thread> workers_;
+  double client_timeout_s_;
+  Clock::duration client_timeout_;
+  std::vector<std::thread> workers_;  ///< and the client watcher
 };
 
 }  // namespace bipedsim::studio

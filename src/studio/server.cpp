@@ -87,7 +87,8 @@ bool loopback_host(const std::string& host) {
          (ntohl(address.s_addr) >> 24) == 127;
 }
 
-StudioServer::StudioServer(StudioOptions options) : options_(std::move(options)) {
+StudioServer::StudioServer(StudioOptions options)
+    : options_(std::move(options)), runs_(options_.client_timeout_s) {
   std::error_code error;
   const fs::path workspace = fs::canonical(options_.workspace, error);
   if (error || !fs::is_directory(workspace))

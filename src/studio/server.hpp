@@ -24,6 +24,8 @@ struct StudioOptions {
   int port = 0;                           ///< 0: a free one
   std::string token;                      ///< empty: new_token()
   std::string version;                    ///< GET /api/health's
+  /// A run nobody asks about (GET /api/runs/ID, its log or summary) for this long is cancelled.
+  double client_timeout_s = kDefaultClientTimeout_s;
   /// Opened by the page first (a scenario or a run folder in the workspace); "" for none.
   std::string initial_path;
 };
