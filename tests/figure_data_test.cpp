@@ -2,7 +2,8 @@
 // pixel column keeps each series' lowest and highest sample (a one-sample spike survives), the
 // rows stay within the bound, a non-monotone x keeps every row, NaN gaps stay where they were,
 // and gnuplot's failure is reported, quoting it, whichever process it happened in. Also
-// read_csv_columns, which `bipedsim plot` reads a table with text columns by.
+// read_csv_columns, which `bipedsim plot` reads a table with text columns by, and the studio a
+// log being written.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -182,6 +184,19 @@ TEST(Csv, ReadColumnsSkipsTextAndQuotedCellsAndNamesABadNumber) {
     EXPECT_NE(std::string(e.what()).find("'true'"), std::string::npos) << e.what();
   }
   fs::remove(file);
+}
+
+// A file being written: CsvLines::complete leaves out a last line without its newline (here
+// "3,0.12" of "3,0.125"), and a header without one is no header yet.
+TEST(ReadCsvColumns, CompleteLinesOnlyLeaveOutACutLastLine) {
+  std::istringstream growing("t,x\n1,0.5\n2,0.25\n3,0.12");
+  const CsvTable t = read_csv_columns(growing, "log.csv.partial", {"t", "x"}, CsvLines::complete);
+  EXPECT_EQ(t.values[0], (std::vector<double>{1, 2}));
+  EXPECT_EQ(t.values[1], (std::vector<double>{0.5, 0.25}));
+  std::istringstream whole("t,x\n1,0.5\n3,0.12");
+  EXPECT_EQ(read_csv_columns(whole, "log.csv", {"x"}).values[0], (std::vector<double>{0.5, 0.12}));
+  std::istringstream header_only("t,x");
+  EXPECT_THROW(read_csv_columns(header_only, "p", {"t"}, CsvLines::complete), InputError);
 }
 
 // A stand-in gnuplot that fails saying so, first on PATH.

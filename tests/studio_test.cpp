@@ -219,6 +219,50 @@ TEST_F(StudioTest, ACancelledRunKeepsWholeFilesAndSaysSo) {
     EXPECT_NE(e.path().extension(), ".partial") << e.path();
 }
 
+// While a run runs, its progress is its simulated time and its log the rows written so far:
+// final rows, the same as the first rows of the log.csv it ends with.
+TEST_F(StudioTest, ARunningRunShowsItsProgressAndTheRowsSoFar) {
+  auto c = client();
+  const auto posted = c.Post("/api/runs", kSlowRun, "application/json");
+  ASSERT_TRUE(posted);
+  ASSERT_EQ(posted->status, 202) << posted->body;
+  const std::string id = body(posted)["id"];
+  const std::string url = "/api/runs/" + id;
+  const auto progress = [&] { return body(c.Get(url.c_str()))["progress"].get<double>(); };
+  const std::string log_url = url + "/log?columns=time_s,hip_l,hip_l_torque_Nm&max_points=1000000";
+  Json state;
+  for (int i = 0; i < 1000; ++i) {
+    state = body(c.Get(url.c_str()));
+    if (state["state"] != "queued" && state["progress"].get<double>() > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(state["state"], "running") << state.dump();
+  const double duration_s = 7.62;  // scenarios/paper_walk.yaml
+  const double before = progress();
+  const auto live = c.Get(log_url.c_str());
+  const double after = progress();
+  ASSERT_TRUE(live);
+  ASSERT_EQ(live->status, 200) << live->body;
+  const Json rows = body(live);
+  const auto time = rows["time_s"].get<std::vector<double>>();
+  ASSERT_FALSE(time.empty());
+  EXPECT_GT(before, 0.0);
+  EXPECT_LT(after, 1.0);
+  EXPECT_LE(before * duration_s, time.back() + 1e-9);
+  EXPECT_LE(time.back(), after * duration_s + 1e-9);
+
+  ASSERT_EQ(c.Delete(url.c_str())->status, 200);
+  EXPECT_EQ(wait_for_run(id)["state"], "failed");
+  const CsvTable full = read_csv_table(workspace_ / "results" / "studio" / id / "log.csv");
+  ASSERT_LE(time.size(), full.rows());
+  for (const char* name : {"time_s", "hip_l", "hip_l_torque_Nm"}) {
+    const auto seen = rows[name].get<std::vector<double>>();
+    const auto& all = full.column(name);
+    ASSERT_EQ(seen.size(), time.size());
+    EXPECT_TRUE(std::equal(seen.begin(), seen.end(), all.begin())) << name;
+  }
+}
+
 class StudioClientTimeoutTest : public StudioTest {
   void configure(studio::StudioOptions& options) const override { options.client_timeout_s = 0.4; }
 };

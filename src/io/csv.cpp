@@ -272,9 +272,16 @@ CsvTable read_csv_columns(const std::filesystem::path& path,
                           const std::vector<std::string>& names) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail("cannot open for reading", path);
+  return read_csv_columns(in, path, names);
+}
+
+CsvTable read_csv_columns(std::istream& in, const std::filesystem::path& path,
+                          const std::vector<std::string>& names, CsvLines lines) {
+  // A line getline ended at the end of the stream has no newline: cut, when the file grows.
+  const auto cut = [&] { return lines == CsvLines::complete && in.eof(); };
   std::string line;
   int line_number = 0;
-  if (!std::getline(in, line))
+  if (!std::getline(in, line) || cut())
     throw InputError(SourceLocation{path.string(), 0, 0}, "empty file: expected a header line");
   ++line_number;
   if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -287,10 +294,11 @@ CsvTable read_csv_columns(const std::filesystem::path& path,
     index.push_back(static_cast<std::size_t>(at - header.begin()));
   }
   CsvTable table(names);
-  while (std::getline(in, line)) {
+  while (std::getline(in, line) && !cut()) {
     const int record_line = ++line_number;
     if (line.empty() || line == "\r") continue;
     const auto cells = record_cells(line, in, line_number);
+    if (cut()) break;
     for (std::size_t k = 0; k < names.size(); ++k) {
       const auto& [cell, column] =
           index[k] < cells.size() ? cells[index[k]] : std::pair<std::string, int>{"", 0};

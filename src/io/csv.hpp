@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <iosfwd>
 #include <span>
 #include <string>
 #include <vector>
@@ -79,6 +80,13 @@ CsvTable read_csv_table(const std::filesystem::path& path);
 /// CsvWriter::text_row writes them). Throws InputError for a name the header lacks, or naming
 /// the file, line and column of a named cell that is not a number.
 CsvTable read_csv_columns(const std::filesystem::path& path, const std::vector<std::string>& names);
+
+/// Which lines read_csv_columns reads: all, or only those a newline ends (a file being written,
+/// such as a CsvWriter's <path>.partial, whose last line may be cut short).
+enum class CsvLines { all, complete };
+/// The same from a stream; `path` names the file in messages.
+CsvTable read_csv_columns(std::istream& in, const std::filesystem::path& path,
+                          const std::vector<std::string>& names, CsvLines lines = CsvLines::all);
 
 /// Writes `table` (header and rows, as CsvWriter writes them) to `path`, through `<path>.partial`.
 /// Throws InputError on failure.

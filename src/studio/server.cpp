@@ -3,6 +3,8 @@
 #include <arpa/inet.h>
 
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <functional>
 #include <utility>
 
@@ -11,6 +13,7 @@
 #include "core/input_error.hpp"
 #include "io/csv.hpp"
 #include "report/figure_data.hpp"
+#include "report/run_progress.hpp"
 #include "studio/index_page.hpp"
 #include "studio/request_checks.hpp"
 #include "studio/tune_api.hpp"
@@ -61,12 +64,13 @@ RequestHead head_of(const Request& req) {
   return head;
 }
 
-// GET /api/runs/ID/log: the columns at the rows that keep every peak (report/figure_data).
-Json log_json(const fs::path& log, const LogQuery& q) {
+// GET /api/runs/ID/log: the columns at the rows that keep every peak (report/figure_data), from
+// the log's complete lines.
+Json log_json(std::istream& log, const fs::path& name, const LogQuery& q) {
   std::vector<std::string> names = q.columns;
   const bool has_time = std::find(names.begin(), names.end(), "time_s") != names.end();
   if (!has_time) names.insert(names.begin(), "time_s");
-  const CsvTable table = read_csv_columns(log, names);
+  const CsvTable table = read_csv_columns(log, name, names, CsvLines::complete);
   std::vector<std::vector<double>> series;
   for (const auto& name : q.columns)
     if (name != "time_s") series.push_back(table.column(name));
@@ -201,9 +205,19 @@ void StudioServer::add_run_routes() {
   http_.Get(R"(/api/runs/([0-9a-f]+)/summary)", json_handler([finished_file](const Request& req, Response&) {
     return read_run_summary(finished_file(req, "summary.json"));
   }));
-  http_.Get(R"(/api/runs/([0-9a-f]+)/log)", json_handler([finished_file](const Request& req, Response&) {
+  http_.Get(R"(/api/runs/([0-9a-f]+)/log)", json_handler([status_of](const Request& req, Response&) {
     const LogQuery q = parse_log_query(param(req, "columns"), param(req, "max_points"));
-    return log_json(finished_file(req, "log.csv"), q);
+    const RunStatus s = status_of(req);
+    std::ifstream log;
+    const fs::path partial = s.folder / "log.csv.partial";
+    // Running: the rows written so far, once there is one (then the header is whole); when the
+    // run has just ended, log.csv is the same rows and more.
+    if (s.state == RunState::running && std::isfinite(last_logged_time_s(partial))) log.open(partial);
+    if (!log.is_open() && s.state != RunState::queued) log.open(s.folder / "log.csv");
+    if (!log.is_open())
+      throw Refusal(409, fmt::format("run '{}' has no log rows yet ({})", req.matches[1].str(),
+                                     to_string(s.state)));
+    return log_json(log, "log.csv", q);
   }));
   http_.Delete(R"(/api/runs/([0-9a-f]+))", json_handler([this](const Request& req, Response&) {
     if (!runs_.cancel(req.matches[1].str()))
