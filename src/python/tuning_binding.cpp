@@ -87,15 +87,9 @@ py::dict tune_servo(const py::kwargs& kwargs) {
     py::gil_scoped_release release;
     run = run_or_tune(rig, req, automatic.requested());
   }
-  rig = run.rig;
-  const ServoRigResult& result = run.result;
-  const std::optional<AutoTuneReport>& report = run.report;
-  const FrequencyResponse freq = servo_frequency_response(rig);
-  Json j = servo_json(rig, result, req);
-  j["frequency_response"] = to_json(freq);
-  if (report) j["auto"] = to_json(*report);
-  py::dict d = as_dict(j);
-  d["response"] = table_dict(result.response);
+  const FrequencyResponse freq = servo_frequency_response(run.rig);
+  py::dict d = as_dict(tune_json(run, req, freq));
+  d["response"] = table_dict(run.result.response);
   d["bode"] = table_dict(bode_table(freq));
   return d;
 }
@@ -125,13 +119,8 @@ py::dict tune_ground(const py::kwargs& kwargs) {
     py::gil_scoped_release release;
     run = run_or_tune(rig, req, automatic.requested());
   }
-  rig = run.rig;
-  const GroundRigResult& result = run.result;
-  const std::optional<AutoTuneReport>& report = run.report;
-  Json j = ground_json(rig, result, req);
-  if (report) j["auto"] = to_json(*report);
-  py::dict d = as_dict(j);
-  d["response"] = table_dict(result.response);
+  py::dict d = as_dict(tune_json(run, req));
+  d["response"] = table_dict(run.result.response);
   return d;
 }
 
@@ -160,13 +149,8 @@ py::dict tune_friction(const py::kwargs& kwargs) {
     py::gil_scoped_release release;
     run = run_or_tune(rig, req, automatic.requested());
   }
-  rig = run.rig;
-  const FrictionRigResult& result = run.result;
-  const std::optional<AutoTuneReport>& report = run.report;
-  Json j = friction_json(rig, result, req);
-  if (report) j["auto"] = to_json(*report);
-  py::dict d = as_dict(j);
-  d["response"] = table_dict(result.response);
+  py::dict d = as_dict(tune_json(run, req));
+  d["response"] = table_dict(run.result.response);
   return d;
 }
 
