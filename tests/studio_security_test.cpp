@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cctype>
 #include <fstream>
-#include <regex>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -74,7 +76,8 @@ TEST_F(StudioSecurityTest, PathsStayInsideTheWorkspace) {
   EXPECT_EQ(status_of(c.Post("/api/runs", R"({"scenario": "../x.yaml"})", "application/json")), 403);
   EXPECT_EQ(status_of(c.Get("/api/files?path=link_in")), 200);  // a link that stays inside
   const auto listing = c.Get("/api/files");
-  for (const auto& e : body(listing)["entries"]) EXPECT_NE(e["name"], "link_out");
+  const Json entries = body(listing)["entries"];  // a copy: the parsed body is a temporary
+  for (const auto& e : entries) EXPECT_NE(e["name"], "link_out");
 }
 
 // A scenario's model and trajectory are confined before any is opened: files outside whose text
@@ -231,22 +234,40 @@ TEST(StudioChecks, ScenarioFilesAreResolvedWithoutOpeningThem) {
   EXPECT_THROW(scenario_files("x", "s.yaml", {{"no_such_key", "1"}}), InputError);
 }
 
+// The port and token of the one line `bipedsim studio` prints,
+// "studio: http://127.0.0.1:PORT/?token=TOKEN\n" (32 hex digits); none when it is not that line.
+std::optional<std::pair<int, std::string>> printed_url(const std::string& out) {
+  const std::string head = "studio: http://127.0.0.1:", middle = "/?token=";
+  if (!out.starts_with(head)) return std::nullopt;
+  const std::size_t port_end = out.find(middle, head.size());
+  if (port_end == std::string::npos || port_end == head.size() || port_end - head.size() > 5)
+    return std::nullopt;
+  const std::string port = out.substr(head.size(), port_end - head.size());
+  const std::string token = out.substr(port_end + middle.size());
+  const bool digits = std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool hex = token.size() == 33 && token.back() == '\n' &&
+                   std::all_of(token.begin(), token.end() - 1, [](char c) {
+                     return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+                   });
+  if (!digits || !hex) return std::nullopt;
+  return std::make_pair(std::stoi(port), token.substr(0, 32));
+}
+
 TEST(StudioCommand, SigintWithARunInFlightExitsZeroAndLeavesNoPartialFiles) {
   const fs::path ws = cli_test::temp_dir("studio_security_test", "sigint_ws");
   for (const char* folder : {"models", "scenarios"})
     fs::copy(fs::path(BIPEDSIM_SOURCE_DIR) / "examples" / folder, ws / folder, fs::copy_options::recursive);
   const auto started = cli_test::start("studio_security_test", "sigint",
                                        "studio --no-open --workspace '" + ws.string() + "'");
-  std::smatch line;
   std::string out;
-  const std::regex printed(R"(^studio: http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32})\n$)");
-  for (int i = 0; i < 500 && !std::regex_match(out, line, printed); ++i) {
+  std::optional<std::pair<int, std::string>> url;
+  for (int i = 0; i < 500 && !(url = printed_url(out)); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     out = cli_test::slurp(started.dir / "stdout");
   }
-  ASSERT_TRUE(std::regex_match(out, line, printed)) << out;
-  httplib::Client c("127.0.0.1", std::stoi(line[1].str()));
-  c.set_default_headers({{"X-Studio-Token", line[2].str()}});
+  ASSERT_TRUE(url) << out;
+  httplib::Client c("127.0.0.1", url->first);
+  c.set_default_headers({{"X-Studio-Token", url->second}});
   const auto posted = c.Post("/api/runs", R"({"scenario": "scenarios/paper_walk.yaml"})", "application/json");
   ASSERT_EQ(status_of(posted), 202);
   const std::string id = Json::parse(posted->body)["id"];
