@@ -23,8 +23,11 @@ list(TRANSFORM bipedsim_layers PREPEND bipedsim_ OUTPUT_VARIABLE bipedsim_layer_
 # The installed executable looks for its examples relative to its own folder (src/cli/examples_folder.cpp).
 file(RELATIVE_PATH bipedsim_examples_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_PREFIX}/${BIPEDSIM_INSTALL_EXAMPLESDIR})
+file(RELATIVE_PATH bipedsim_studio_page_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/bipedsim/studio)
 target_compile_definitions(bipedsim PRIVATE
-  BIPEDSIM_INSTALLED_EXAMPLES_FROM_BIN="${bipedsim_examples_from_bin}")
+  BIPEDSIM_INSTALLED_EXAMPLES_FROM_BIN="${bipedsim_examples_from_bin}"
+  BIPEDSIM_INSTALLED_STUDIO_PAGE_FROM_BIN="${bipedsim_studio_page_from_bin}")
 
 # Each layer's archive (libbipedsim_<layer>.a) and bipedsim::bipedsim, which links them all.
 install(TARGETS ${bipedsim_layer_targets} bipedsim_all EXPORT bipedsimTargets
@@ -36,6 +39,9 @@ foreach(layer ${bipedsim_layers})
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 install(DIRECTORY examples/ DESTINATION ${BIPEDSIM_INSTALL_EXAMPLESDIR})
+# The studio's page as the build assembled it (src/CMakeLists.txt's studio_page).
+install(DIRECTORY ${PROJECT_BINARY_DIR}/share/bipedsim/studio/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bipedsim/studio)
 
 # The CMake package. A static library: the consumer links its dependencies too, so the config
 # finds each public one (the same calls as CMakeLists.txt).

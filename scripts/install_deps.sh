@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package bipedsim needs to build, test and report. Run as root.
+# Installs every Debian 12 package bipedsim needs to build, test and report, then the studio's
+# npm packages pinned in package-lock.json (uPlot for the page, playwright-core for its browser
+# test; node 18 or later). Run as root.
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
@@ -14,6 +16,11 @@ packages=(
   liburdfdom-dev
   libcpp-httplib-dev  # the studio's HTTP server (src/studio)
 )
+# The studio page's packages (npm ci) and its browser test (tests/browser): Debian's nodejs and
+# npm, unless a node and npm are there already (NodeSource's nodejs bundles npm and conflicts
+# with Debian's).
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -23,3 +30,5 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+cd "$(dirname "$0")/.."
+npm ci --ignore-scripts --no-audit --no-fund --loglevel=error

@@ -71,7 +71,30 @@ target_link_libraries(bipedsim PRIVATE bipedsim_analysis bipedsim_report bipedsi
 # At the build tree's top (build/bipedsim), where the README's commands and docs run it.
 set_target_properties(bipedsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(bipedsim PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}"
-  BIPEDSIM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")  # the paper's model, the default of `gait`
+  BIPEDSIM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"  # the paper's model, the default of `gait`
+  BIPEDSIM_STUDIO_PAGE_DIR="${PROJECT_BINARY_DIR}/share/bipedsim/studio")
+
+# The studio's page (docs/studio.md): src/studio/page and uPlot's files (node_modules, from
+# `npm ci` in scripts/install_deps.sh) copied whole into build/share/bipedsim/studio at every
+# build, where `bipedsim studio` reads them when it starts.
+set(studio_page_out ${PROJECT_BINARY_DIR}/share/bipedsim/studio)
+set(uplot_dist ${PROJECT_SOURCE_DIR}/node_modules/uplot/dist)
+if(EXISTS ${uplot_dist}/uPlot.esm.js)
+  set(copy_uplot COMMAND ${CMAKE_COMMAND} -E copy ${uplot_dist}/uPlot.esm.js
+    ${uplot_dist}/uPlot.min.css ${PROJECT_SOURCE_DIR}/node_modules/uplot/LICENSE
+    ${studio_page_out}/vendor/)
+else()
+  message(WARNING "uPlot is not installed (${uplot_dist}): the studio's page will have no "
+    "charts. Run `npm ci` in ${PROJECT_SOURCE_DIR} (scripts/install_deps.sh does).")
+  set(copy_uplot)
+endif()
+add_custom_target(studio_page ALL
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${studio_page_out}
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/studio/page ${studio_page_out}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${studio_page_out}/vendor
+  ${copy_uplot}
+  COMMENT "The studio's page -> ${studio_page_out}" VERBATIM)
+add_dependencies(bipedsim studio_page)
 
 # The Python module (src/python, docs/python.md). Off in the sanitized tree: an extension built
 # with ASan cannot load into an interpreter that was not.

@@ -43,6 +43,7 @@ foreach(test_source ${TEST_SOURCES})
 endforeach()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/guide.cmake)  # docs/guide.md's commands (tests/guide_test.py)
+include(${CMAKE_CURRENT_SOURCE_DIR}/browser.cmake)  # the studio page in chromium (tests/browser)
 
 # The layers of src/ (tests/layering/check_layers.py): no include of a layer above or beside a
 # file's own, each layer's library links what its files include, and each heavy package (SUNDIALS,

@@ -336,5 +336,54 @@ TEST_F(StudioTest, FilesAreListedModelsDescribedAndSavesValidated) {
   EXPECT_EQ(other->status, 400);
 }
 
+
+// The page's files: read from the page folder when the server starts and served by their exact
+// relative path with their type; nothing else, not even a symlink that was in the folder.
+class StudioPageTest : public StudioTest {
+ protected:
+  std::string program() const override { return "studio_page_test"; }
+  void configure(studio::StudioOptions& options) const override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path page = cli_test::temp_dir("studio_page_files", info->name());
+    fs::create_directories(page / "js");
+    std::ofstream(page / "index.html") << "<!DOCTYPE html><title>the page</title>";
+    std::ofstream(page / "js" / "main.js") << "export const x = 1;";
+    fs::create_symlink("/etc/hostname", page / "js" / "host.js");
+    options.page_folder = page;
+  }
+};
+
+TEST_F(StudioPageTest, ServesThePagesFilesByTheirPathsAndNothingElse) {
+  auto c = client();
+  const auto index = c.Get(("/?token=" + server_->token()).c_str());
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_EQ(index->body, "<!DOCTYPE html><title>the page</title>");
+  EXPECT_EQ(index->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  const auto script = c.Get("/page/js/main.js");
+  ASSERT_TRUE(script);
+  EXPECT_EQ(script->status, 200);
+  EXPECT_EQ(script->body, "export const x = 1;");
+  EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  for (const char* refused : {"/page/js/host.js", "/page/../index.html", "/page/js/../../x",
+                              "/page/nothing.js", "/page/%2e%2e/index.html"}) {
+    const auto r = c.Get(refused);
+    ASSERT_TRUE(r) << refused;
+    EXPECT_EQ(r->status, 404) << refused;
+    EXPECT_EQ(r->body.find("localhost"), std::string::npos) << refused;
+  }
+  const auto session = c.Get("/api/session");
+  ASSERT_TRUE(session);
+  EXPECT_EQ(body(session)["version"], "test");
+  EXPECT_EQ(body(session)["initial_path"], "");
+}
+
+TEST_F(StudioTest, WithoutThePagesFilesTheIndexSaysWhereTheyWereLookedFor) {
+  const auto page = client().Get(("/?token=" + server_->token()).c_str());
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("the page's files were not found"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace bipedsim::studio_test

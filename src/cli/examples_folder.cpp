@@ -10,6 +10,12 @@
 #ifndef BIPEDSIM_INSTALLED_EXAMPLES_FROM_BIN
 #define BIPEDSIM_INSTALLED_EXAMPLES_FROM_BIN "../share/bipedsim/examples"
 #endif
+#ifndef BIPEDSIM_STUDIO_PAGE_DIR
+#define BIPEDSIM_STUDIO_PAGE_DIR "share/bipedsim/studio"
+#endif
+#ifndef BIPEDSIM_INSTALLED_STUDIO_PAGE_FROM_BIN
+#define BIPEDSIM_INSTALLED_STUDIO_PAGE_FROM_BIN "../share/bipedsim/studio"
+#endif
 
 namespace bipedsim {
 namespace {
@@ -34,6 +40,16 @@ std::filesystem::path examples_file(const std::filesystem::path& relative) {
     if (std::filesystem::exists(installed)) return installed;
   }
   return std::filesystem::path(BIPEDSIM_EXAMPLES_DIR) / relative;
+}
+
+std::filesystem::path studio_page_folder() {
+  const std::filesystem::path bin = executable_folder();
+  if (!bin.empty()) {
+    const std::filesystem::path installed =
+        (bin / BIPEDSIM_INSTALLED_STUDIO_PAGE_FROM_BIN).lexically_normal();
+    if (std::filesystem::exists(installed / "index.html")) return installed;
+  }
+  return BIPEDSIM_STUDIO_PAGE_DIR;
 }
 
 }  // namespace bipedsim

@@ -1,5 +1,5 @@
 #pragma once
-// Where the examples (the paper's model and scenarios) are for a bipedsim that may be installed:
+// Where the examples (the paper's model and scenarios) and the studio's page are for a bipedsim that may be installed:
 // an installed bipedsim finds its own copy under <prefix>/share/bipedsim/examples, beside its
 // bin/ folder, so it does not need the source tree it was built from (docs/library.md).
 #include <filesystem>
@@ -11,5 +11,9 @@ namespace bipedsim {
 /// executable, the source tree bipedsim was built from. When none exists, the last of them, so
 /// that the error of whoever opens it names a path.
 std::filesystem::path examples_file(const std::filesystem::path& relative);
+
+/// The studio's page folder (index.html, js/, vendor/uPlot): the installed copy beside the
+/// executable when there is one, else the build tree's (build/share/bipedsim/studio).
+std::filesystem::path studio_page_folder();
 
 }  // namespace bipedsim

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/examples_folder.hpp"
 #include "cli/interrupt.hpp"
 #include "core/input_error.hpp"
 #include "io/external_tool.hpp"
@@ -65,6 +66,7 @@ int cmd_studio(const StudioArgs& a) {
   options.port = a.port;
   options.version = BIPEDSIM_VERSION;
   options.client_timeout_s = a.client_timeout_s;
+  options.page_folder = studio_page_folder();
   std::error_code error;
   options.initial_path = initial_path(a, fs::canonical(a.workspace, error));
   studio::StudioServer server(options);

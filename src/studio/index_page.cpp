@@ -4,15 +4,17 @@
 
 namespace bipedsim::studio {
 
-std::string index_page_html(const std::string& initial_path) {
+std::string index_page_html(const std::string& initial_path, const std::string& page_folder) {
   std::string page = R"(<!DOCTYPE html>
 <html lang="en">
 <head><meta charset="utf-8"><title>bipedsim studio</title></head>
 <body>
 <h1>bipedsim studio</h1>
-<p>The studio's API is up. The page that tunes, edits and watches the robot comes later; until
-then, the JSON API below answers (docs/studio.md). Requests need the token: this page's cookie,
-or the <code>X-Studio-Token</code> header.</p>
+<p>The studio's API is up, but the page's files were not found in
+<code>)" + xml_escape(page_folder) + R"(</code> (the build copies them there from src/studio/page and
+node_modules/uplot: build the <code>studio_page</code> target after <code>npm ci</code>). The JSON
+API below answers (docs/studio.md). Requests need the token: this page's cookie, or the
+<code>X-Studio-Token</code> header.</p>
 )";
   if (!initial_path.empty()) page += "<p>Opened with: <code>" + xml_escape(initial_path) + "</code></p>\n";
   page += R"(<ul>

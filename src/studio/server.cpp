@@ -100,6 +100,7 @@ StudioServer::StudioServer(StudioOptions options)
                      fmt::format("'{}' is no folder", options_.workspace.string()));
   options_.workspace = workspace;
   if (options_.token.empty()) options_.token = new_token();
+  page_ = read_page_files(options_.page_folder);
   http_.new_task_queue = [] { return new httplib::ThreadPool(kRequestThreads); };
   http_.set_payload_max_length(kMaxBodyBytes);
   http_.set_keep_alive_timeout(2);
@@ -148,21 +149,45 @@ void StudioServer::add_routes() {
     send_error(res, res.status, message);
     return httplib::Server::HandlerResponse::Handled;
   }));
-  http_.Get("/", [this](const Request& req, Response& res) {
-    if (const auto token = param(req, "token"))
-      res.set_header("Set-Cookie", fmt::format("{}={}; HttpOnly; SameSite=Strict; Path=/",
-                                               kTokenCookie, *token));
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(index_page_html(options_.initial_path), "text/html; charset=utf-8");
-  });
+  add_page_routes();
   http_.Get("/api/health", json_handler([this](const Request&, Response&) {
     return Json{{"ok", true}, {"version", options_.version}};
+  }));
+  http_.Get("/api/session", json_handler([this](const Request&, Response&) {
+    return Json{{"version", options_.version}, {"initial_path", options_.initial_path},
+                {"workspace", options_.workspace.filename().string()}};
   }));
   http_.Post(R"(/api/tune/([a-z_]+))", json_handler([](const Request& req, Response&) {
     return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));
   }));
   add_run_routes();
   add_file_routes();
+}
+
+// "/" is index.html (it sets the token's cookie from ?token=), "/page/FILE" the page's other
+// files; without the page's files, "/" says where they were looked for.
+void StudioServer::add_page_routes() {
+  http_.Get("/", [this](const Request& req, Response& res) {
+    if (const auto token = param(req, "token"))
+      res.set_header("Set-Cookie", fmt::format("{}={}; HttpOnly; SameSite=Strict; Path=/",
+                                               kTokenCookie, *token));
+    res.set_header("Cache-Control", "no-store");
+    const auto index = page_.find("index.html");
+    if (index == page_.end())
+      res.set_content(index_page_html(options_.initial_path, options_.page_folder.string()),
+                      "text/html; charset=utf-8");
+    else
+      res.set_content(index->second.body, index->second.content_type);
+  });
+  http_.Get(R"(/page/(.+))", [this](const Request& req, Response& res) {
+    const auto file = page_.find(req.matches[1].str());
+    if (file == page_.end()) {
+      send_error(res, 404, fmt::format("the page has no file '{}'", req.matches[1].str()));
+      return;
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(file->second.body, file->second.content_type);
+  });
 }
 
 void StudioServer::add_run_routes() {

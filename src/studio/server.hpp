@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "studio/page_files.hpp"
 #include "studio/run_queue.hpp"
 
 #include <httplib.h>
@@ -28,6 +29,8 @@ struct StudioOptions {
   double client_timeout_s = kDefaultClientTimeout_s;
   /// Opened by the page first (a scenario or a run folder in the workspace); "" for none.
   std::string initial_path;
+  /// The page's files (index.html, js/, vendor/), read when the server starts (page_files.hpp).
+  std::filesystem::path page_folder;
 };
 
 /// Whether `host` is a loopback address (127.0.0.0/8, ::1, localhost).
@@ -54,11 +57,13 @@ class StudioServer {
 
  private:
   void add_routes();
+  void add_page_routes();
   void add_run_routes();
   void add_file_routes();
 
   StudioOptions options_;
   int port_ = 0;
+  PageFiles page_;
   httplib::Server http_;
   RunQueue runs_;
 };

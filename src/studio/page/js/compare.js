@@ -1,0 +1,5 @@
+// The Compare tab.
+
+export async function mount(panel) {
+  panel.innerHTML = '<h2>Compare</h2>';
+}

@@ -1,0 +1,5 @@
+// The Save tab.
+
+export async function mount(panel) {
+  panel.innerHTML = '<h2>Save</h2>';
+}

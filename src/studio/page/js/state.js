@@ -1,0 +1,40 @@
+// What the page is editing, shared by the tabs: the scenario file in the workspace it started
+// from and the overrides on it, each one `--set key=value` as `bipedsim run` takes it (the Tune
+// tab's "Use these gains" sets the servo gains, the Walk tab the gait, the Robot tab the model
+// file). A run is POST /api/runs {scenario, set}; Save writes the same pair out as files.
+
+const listeners = new Set();
+
+export const editing = {
+  scenarioPath: '',  // workspace-relative, '' before one is chosen
+  set: {},           // key -> value (string, number or boolean), as the API's "set"
+  lastRunId: '',     // the Walk tab's latest run, the Compare tab's default "after"
+};
+
+function changed(what) {
+  for (const listener of listeners) listener(what);
+}
+
+/// fn(what) after every change; what is 'scenario', 'set' or 'run'.
+export function onEditingChange(fn) {
+  listeners.add(fn);
+  return () => listeners.delete(fn);
+}
+
+export function chooseScenario(path) {
+  editing.scenarioPath = path;
+  editing.set = {};
+  changed('scenario');
+}
+
+/// Sets (or with value undefined removes) one override.
+export function setOverride(key, value) {
+  if (value === undefined) delete editing.set[key];
+  else editing.set[key] = value;
+  changed('set');
+}
+
+export function recordRun(id) {
+  editing.lastRunId = id;
+  changed('run');
+}

@@ -1,0 +1,5 @@
+// The Walk tab.
+
+export async function mount(panel) {
+  panel.innerHTML = '<h2>Walk</h2>';
+}
