@@ -8,7 +8,8 @@ const listeners = new Set();
 export const editing = {
   scenarioPath: '',  // workspace-relative, '' before one is chosen
   set: {},           // key -> value (string, number or boolean), as the API's "set"
-  lastRunId: '',     // the Walk tab's latest run, the Compare tab's default "after"
+  runs: [],          // [{id, label}] the runs this page started or opened, oldest first: the
+                     // Compare tab's choices (its default: the last two)
 };
 
 function changed(what) {
@@ -34,7 +35,8 @@ export function setOverride(key, value) {
   changed('set');
 }
 
-export function recordRun(id) {
-  editing.lastRunId = id;
+/// A run the page started (POST /api/runs) or opened; label says what it was (scenario, changes).
+export function recordRun(id, label) {
+  editing.runs.push({ id, label });
   changed('run');
 }
