@@ -178,6 +178,12 @@ TEST_F(StudioTest, ARunsSummaryIsTheCommandsAndItsLogKeepsThePeaks) {
   const auto missing = c.Get(("/api/runs/" + id + "/log?columns=time_s,nope").c_str());
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 400);
+
+  // Its columns: the log's header, in order.
+  const auto header = c.Get(("/api/runs/" + id + "/columns").c_str());
+  ASSERT_TRUE(header);
+  ASSERT_EQ(header->status, 200);
+  EXPECT_EQ(body(header)["columns"].get<std::vector<std::string>>(), read_csv_header(folder / "log.csv"));
 }
 
 TEST_F(StudioTest, AScenarioTextRunsWithItsPathsFromTheWorkspace) {

@@ -82,6 +82,15 @@ Json log_json(std::istream& log, const fs::path& name, const LogQuery& q) {
   return j;
 }
 
+// The log a request reads: while running, the rows written so far once there is one (then the
+// header is whole); when the run has just ended, log.csv is the same rows and more.
+fs::path readable_log(const RunStatus& s, const std::string& id) {
+  const fs::path partial = s.folder / "log.csv.partial";
+  if (s.state == RunState::running && std::isfinite(last_logged_time_s(partial))) return partial;
+  if (s.state != RunState::queued && fs::exists(s.folder / "log.csv")) return s.folder / "log.csv";
+  throw Refusal(409, fmt::format("run '{}' has no log rows yet ({})", id, to_string(s.state)));
+}
+
 }  // namespace
 
 bool loopback_host(const std::string& host) {
@@ -233,16 +242,12 @@ void StudioServer::add_run_routes() {
   http_.Get(R"(/api/runs/([0-9a-f]+)/log)", json_handler([status_of](const Request& req, Response&) {
     const LogQuery q = parse_log_query(param(req, "columns"), param(req, "max_points"));
     const RunStatus s = status_of(req);
-    std::ifstream log;
-    const fs::path partial = s.folder / "log.csv.partial";
-    // Running: the rows written so far, once there is one (then the header is whole); when the
-    // run has just ended, log.csv is the same rows and more.
-    if (s.state == RunState::running && std::isfinite(last_logged_time_s(partial))) log.open(partial);
-    if (!log.is_open() && s.state != RunState::queued) log.open(s.folder / "log.csv");
-    if (!log.is_open())
-      throw Refusal(409, fmt::format("run '{}' has no log rows yet ({})", req.matches[1].str(),
-                                     to_string(s.state)));
+    std::ifstream log(readable_log(s, req.matches[1].str()));
+    if (!log.is_open()) log.open(s.folder / "log.csv");  // the partial log renamed meanwhile
     return log_json(log, "log.csv", q);
+  }));
+  http_.Get(R"(/api/runs/([0-9a-f]+)/columns)", json_handler([status_of](const Request& req, Response&) {
+    return Json{{"columns", read_csv_header(readable_log(status_of(req), req.matches[1].str()))}};
   }));
   http_.Delete(R"(/api/runs/([0-9a-f]+))", json_handler([this](const Request& req, Response&) {
     if (!runs_.cancel(req.matches[1].str()))

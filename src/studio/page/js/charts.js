@@ -8,7 +8,8 @@ export { uPlot };
 
 const palette = ['#1f6feb', '#cf222e', '#1a7f37', '#8250df', '#bf8700', '#0a7ea4', '#57606a'];
 
-/// A chart in `container`: opts {title, xLabel, yLabel, series: [{label, stroke?, dash?}],
+/// A chart in `container`: opts {title, xLabel, yLabel, series: [{label, stroke?, dash?,
+/// spanGaps?}] (spanGaps: draw across nulls, as in uPlot.join's result of two runs' samples),
 /// logX?, width?, height?, syncKey?, timeMarker?: () => t_s or null}. Returns the uPlot; give
 /// it data with chart.setData([x, y1, y2, ...]).
 export function lineChart(container, opts) {
@@ -24,6 +25,7 @@ export function lineChart(container, opts) {
       stroke: s.stroke || palette[i % palette.length],
       width: 1.5,
       dash: s.dash,
+      spanGaps: Boolean(s.spanGaps),
       points: { show: false },
     }))),
     cursor: opts.syncKey ? { sync: { key: opts.syncKey } } : {},
