@@ -48,6 +48,11 @@ deb $mirror $suite-updates main
 deb $security $suite-security main
 EOF
 cp /etc/resolv.conf "$root/etc/resolv.conf"
+# The certificate authorities this machine adds to Debian's (a proxy that re-signs HTTPS): a
+# machine on this network has them, and npm's downloads need them. ca-certificates, which
+# install_deps.sh installs, puts them in the root's bundle.
+mkdir -p "$root/usr/local/share/ca-certificates"
+cp /usr/local/share/ca-certificates/*.crt "$root/usr/local/share/ca-certificates/" 2>/dev/null || true
 echo "   $(( $(date +%s) - start )) s"
 
 echo "== cloning $(git -C "$repo" rev-parse --short HEAD) (the committed tree) into /root/bipedsim"

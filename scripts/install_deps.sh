@@ -15,6 +15,7 @@ packages=(
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   liburdfdom-dev
   libcpp-httplib-dev  # the studio's HTTP server (src/studio)
+  ca-certificates  # npm's HTTPS, with the machine's own certificate authorities (below)
 )
 # The studio page's packages (npm ci) and its browser test (tests/browser): Debian's nodejs and
 # npm, unless a node and npm are there already (NodeSource's nodejs bundles npm and conflicts
@@ -31,4 +32,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 cd "$(dirname "$0")/.."
-npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
+# The system's certificate authorities besides node's own: a machine behind a proxy that
+# re-signs HTTPS trusts it through /usr/local/share/ca-certificates, and npm should too.
+bundle=/etc/ssl/certs/ca-certificates.crt
+NODE_EXTRA_CA_CERTS=${NODE_EXTRA_CA_CERTS:-$([ -f $bundle ] && echo $bundle)} \
+  npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
