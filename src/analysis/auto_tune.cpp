@@ -295,17 +295,25 @@ struct Trial {
 // already scores worse than the best point with its corners are not simulated (its worst
 // cannot be better), and such a point is not feasible.
 struct Trials {
-  Trials(const GainBox& b, const Evaluate& e, double tighten_limits, double gain_margin)
-      : box(b), evaluate(e), tighten(tighten_limits), margin(gain_margin) {}
+  Trials(const GainBox& b, const Evaluate& e, double tighten_limits, double gain_margin,
+         const std::atomic<bool>* cancel_flag)
+      : box(b), evaluate(e), tighten(tighten_limits), margin(gain_margin), cancel(cancel_flag) {}
   const GainBox& box;
   const Evaluate& evaluate;
   double tighten = 1.0;
   double margin = 0.0;
+  const std::atomic<bool>* cancel = nullptr;
   std::vector<Trial> list;
   int simulations = 0;
   double best_with_corners = std::numeric_limits<double>::infinity();
 
+  bool cancelled() const { return cancel != nullptr && cancel->load(); }
+  void stop_if_cancelled() const {
+    if (cancelled())
+      throw AutoTuneCancelled(fmt::format("auto-tune cancelled after {} simulations", simulations));
+  }
   double run(const std::vector<double>& x) {
+    stop_if_cancelled();
     Trial t;
     t.x = x;
     t.gains = box.gains_at(x);
@@ -399,7 +407,8 @@ void subplex(Trials& trials, std::vector<double> x, double initial_step, int bud
   } data{&trials, budget};
   auto objective = [](const std::vector<double>& point, std::vector<double>&, void* d) {
     auto* data = static_cast<Data*>(d);
-    if (data->trials->count() + data->trials->per_point() > data->budget)
+    if (data->trials->cancelled() ||
+        data->trials->count() + data->trials->per_point() > data->budget)
       throw nlopt::forced_stop();
     return data->trials->run(point);
   };
@@ -412,6 +421,7 @@ void subplex(Trials& trials, std::vector<double> x, double initial_step, int bud
   } catch (const nlopt::forced_stop&) {
   } catch (const std::invalid_argument&) {
   }
+  trials.stop_if_cancelled();  // (NLopt turns an exception of the objective into its own)
 }
 
 // Local searches from the best design points, until the budget is spent or a feasible point
@@ -505,6 +515,7 @@ std::string verify_candidates(const Trials& trials, int count, const Evaluate& e
   const std::vector<const Trial*> list = candidates(trials);
   std::string rejected;
   for (std::size_t i = 0; i < list.size() && static_cast<int>(i) < count; ++i) {
+    trials.stop_if_cancelled();
     const Trial& t = *list[i];
     const Outcome fine = evaluate(t.gains, true, 1.0);
     report.verification_runs += 1;
@@ -567,10 +578,10 @@ void report_best_attempt(const Trials& trials, const std::string& rejected, doub
 }
 
 AutoTuneReport search(const PidGains& start, const AutoTuneOptions& options,
-                      const Evaluate& evaluate) {
+                      const Evaluate& evaluate, const std::atomic<bool>* cancel) {
   const GainBox box = gain_box(start, options);
   const double tighten = 1.0 - options.limit_tightening;
-  Trials trials(box, evaluate, tighten, 0.0);
+  Trials trials(box, evaluate, tighten, 0.0, cancel);
   const int budget = options.max_evaluations;
   const std::size_t design_size = run_start_design(trials, options.decades, budget);
   const int local_runs = run_local_searches(trials, design_size, options.decades, budget);
@@ -585,7 +596,7 @@ AutoTuneReport search(const PidGains& start, const AutoTuneOptions& options,
       options.decades, local_runs, local_runs == 1 ? "" : "s", 100.0 * options.limit_tightening);
   // With a margin: Subplex on again from the cheapest feasible point, on the worst penalized
   // cost over each point's margin set. (Nothing feasible without it: nothing with it either.)
-  Trials margined(box, evaluate, tighten, options.gain_margin);
+  Trials margined(box, evaluate, tighten, options.gain_margin, cancel);
   const bool with_margin = options.gain_margin > 0.0 && trials.any_feasible();
   if (with_margin) {
     const double step = 4.0 * std::log10(1.0 + options.gain_margin);  // two margin boxes
@@ -610,19 +621,24 @@ namespace {
 
 // auto_tune_* for any rig: `run` simulates it, `cost` scores a run.
 template <class AutoResult, class Rig, class Req, class Run, class Cost>
-AutoResult auto_tune_rig(const Rig& rig, const Req& req, const AutoTuneOptions& options, Run run,
-                         Cost cost) {
+AutoResult auto_tune_rig(const Rig& rig, const Req& req, const AutoTuneOptions& options,
+                         const AutoTuneControl& control, Run run, Cost cost) {
   (void)run(rig);  // validates every parameter before the search
+  const int most = options.max_evaluations * (options.gain_margin > 0.0 ? 2 : 1) +
+                   std::max(0, options.verify_candidates);
+  std::atomic<int> done{0};
   auto evaluate = [&](const PidGains& g, bool fine, double tighten) {
     Rig r = rig;
     r.gains = g;
     if (fine) r.sim = finer(r.sim);
     const auto res = run(r);
-    return Outcome{res.sim.completed, cost(r, res, options.effort_weight), check(res, req, tighten),
-                   check(res, req, 1.0)};
+    Outcome o{res.sim.completed, cost(r, res, options.effort_weight), check(res, req, tighten),
+              check(res, req, 1.0)};
+    if (control.progress) control.progress(++done, most);
+    return o;
   };
   AutoResult out;
-  out.report = search(rig.gains, options, evaluate);
+  out.report = search(rig.gains, options, evaluate, control.cancel);
   out.rig = rig;
   out.rig.gains = out.report.gains;
   out.result = run(out.rig);
@@ -632,18 +648,21 @@ AutoResult auto_tune_rig(const Rig& rig, const Req& req, const AutoTuneOptions& 
 }  // namespace
 
 ServoAutoResult auto_tune_servo(const ServoRig& rig, const ServoRequirements& req,
-                                const AutoTuneOptions& options) {
-  return auto_tune_rig<ServoAutoResult>(rig, req, options, run_servo_rig, servo_cost);
+                                const AutoTuneOptions& options, const AutoTuneControl& control) {
+  return auto_tune_rig<ServoAutoResult>(rig, req, options, control, run_servo_rig, servo_cost);
 }
 
 GroundAutoResult auto_tune_ground(const GroundRig& rig, const GroundRequirements& req,
-                                  const AutoTuneOptions& options) {
-  return auto_tune_rig<GroundAutoResult>(rig, req, options, run_ground_rig, ground_cost);
+                                  const AutoTuneOptions& options,
+                                  const AutoTuneControl& control) {
+  return auto_tune_rig<GroundAutoResult>(rig, req, options, control, run_ground_rig, ground_cost);
 }
 
 FrictionAutoResult auto_tune_friction(const FrictionRig& rig, const FrictionRequirements& req,
-                                      const AutoTuneOptions& options) {
-  return auto_tune_rig<FrictionAutoResult>(rig, req, options, run_friction_rig, friction_cost);
+                                      const AutoTuneOptions& options,
+                                      const AutoTuneControl& control) {
+  return auto_tune_rig<FrictionAutoResult>(rig, req, options, control, run_friction_rig,
+                                           friction_cost);
 }
 
 namespace {
@@ -651,32 +670,35 @@ namespace {
 template <class Rig, class Result, class Req, class AutoTune, class Run>
 RigRun<Rig, Result> run_or_tune_with(const Rig& rig, const Req& req,
                                      const std::optional<AutoTuneOptions>& tune,
-                                     AutoTune auto_tune, Run run) {
+                                     const AutoTuneControl& control, AutoTune auto_tune, Run run) {
   if (!tune) return {rig, run(rig), std::nullopt};
-  auto tuned = auto_tune(rig, req, *tune);
+  auto tuned = auto_tune(rig, req, *tune, control);
   return {std::move(tuned.rig), std::move(tuned.result), std::move(tuned.report)};
 }
 
 }  // namespace
 
 RigRun<ServoRig, ServoRigResult> run_or_tune(const ServoRig& rig, const ServoRequirements& req,
-                                             const std::optional<AutoTuneOptions>& tune) {
-  return run_or_tune_with<ServoRig, ServoRigResult>(rig, req, tune, auto_tune_servo,
+                                             const std::optional<AutoTuneOptions>& tune,
+                                             const AutoTuneControl& control) {
+  return run_or_tune_with<ServoRig, ServoRigResult>(rig, req, tune, control, auto_tune_servo,
                                                     run_servo_rig);
 }
 
 RigRun<GroundRig, GroundRigResult> run_or_tune(const GroundRig& rig,
                                                const GroundRequirements& req,
-                                               const std::optional<AutoTuneOptions>& tune) {
-  return run_or_tune_with<GroundRig, GroundRigResult>(rig, req, tune, auto_tune_ground,
+                                               const std::optional<AutoTuneOptions>& tune,
+                                               const AutoTuneControl& control) {
+  return run_or_tune_with<GroundRig, GroundRigResult>(rig, req, tune, control, auto_tune_ground,
                                                       run_ground_rig);
 }
 
 RigRun<FrictionRig, FrictionRigResult> run_or_tune(const FrictionRig& rig,
                                                    const FrictionRequirements& req,
-                                                   const std::optional<AutoTuneOptions>& tune) {
-  return run_or_tune_with<FrictionRig, FrictionRigResult>(rig, req, tune, auto_tune_friction,
-                                                          run_friction_rig);
+                                                   const std::optional<AutoTuneOptions>& tune,
+                                                   const AutoTuneControl& control) {
+  return run_or_tune_with<FrictionRig, FrictionRigResult>(rig, req, tune, control,
+                                                          auto_tune_friction, run_friction_rig);
 }
 
 }  // namespace bipedsim

@@ -3,7 +3,10 @@
 // of PID gains (a start design, then NLopt's derivative-free Subplex on log10 gains) for the
 // lowest cost that meets the requirements, then a search on with every gain perturbed by a
 // margin, verified by re-simulation. docs/tuning.md describes the requirements and the cost.
+#include <atomic>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -82,6 +85,22 @@ struct AutoTuneOptions {
   int verify_candidates = 3;   ///< best feasible gains re-simulated, in order of cost
 };
 
+/// What a caller may watch and stop of a search, passed in (both optional). `progress(done,
+/// most)` is called after each simulation of the search (verification included), from any of
+/// its threads, several at once with a margin: done counts up to at most `most` =
+/// max_evaluations (twice with a gain margin: two phases) + verify_candidates. When `cancel`
+/// becomes true the search stops before its next point and throws AutoTuneCancelled.
+struct AutoTuneControl {
+  std::function<void(int done, int most)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Thrown by a search whose AutoTuneControl::cancel was set.
+class AutoTuneCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// One requirement over the margin set (the answer's gains and the corners around them).
 struct MarginCheck {
   std::string name;
@@ -129,15 +148,18 @@ struct FrictionAutoResult { AutoTuneReport report; FrictionRig rig; FrictionRigR
 /// that passes is the answer. `result` is the run of the answer (or of the best attempt when
 /// nothing was found).
 ServoAutoResult auto_tune_servo(const ServoRig& rig, const ServoRequirements& req,
-                                const AutoTuneOptions& options = {});
+                                const AutoTuneOptions& options = {},
+                                const AutoTuneControl& control = {});
 GroundAutoResult auto_tune_ground(const GroundRig& rig, const GroundRequirements& req,
-                                  const AutoTuneOptions& options = {});
+                                  const AutoTuneOptions& options = {},
+                                  const AutoTuneControl& control = {});
 FrictionAutoResult auto_tune_friction(const FrictionRig& rig, const FrictionRequirements& req,
-                                      const AutoTuneOptions& options = {});
+                                      const AutoTuneOptions& options = {},
+                                      const AutoTuneControl& control = {});
 
 /// A rig run as its user asked (`bipedsim tune RIG [--auto]`, Python's tune_*): with `tune`,
 /// tuned to the requirements first (`rig` then holds the gains found, `report` says how);
-/// without, run with the rig's own gains (`report` empty).
+/// without, run with the rig's own gains (`report` empty). `control` watches and stops the search.
 template <class Rig, class Result>
 struct RigRun {
   Rig rig;
@@ -145,12 +167,15 @@ struct RigRun {
   std::optional<AutoTuneReport> report;
 };
 RigRun<ServoRig, ServoRigResult> run_or_tune(const ServoRig& rig, const ServoRequirements& req,
-                                             const std::optional<AutoTuneOptions>& tune);
+                                             const std::optional<AutoTuneOptions>& tune,
+                                             const AutoTuneControl& control = {});
 RigRun<GroundRig, GroundRigResult> run_or_tune(const GroundRig& rig,
                                                const GroundRequirements& req,
-                                               const std::optional<AutoTuneOptions>& tune);
+                                               const std::optional<AutoTuneOptions>& tune,
+                                               const AutoTuneControl& control = {});
 RigRun<FrictionRig, FrictionRigResult> run_or_tune(const FrictionRig& rig,
                                                    const FrictionRequirements& req,
-                                                   const std::optional<AutoTuneOptions>& tune);
+                                                   const std::optional<AutoTuneOptions>& tune,
+                                               const AutoTuneControl& control = {});
 
 }  // namespace bipedsim

@@ -1,35 +1,18 @@
 #pragma once
-// The studio's scenario runs: each a job run by run_scenario (the function `bipedsim run` calls)
-// into its own folder, log.csv and summary.json as the command writes them. At most
-// kRunningAtOnce run at a time, the others wait in order; more than kMaxQueued waiting is
-// refused (429). A run is cancelled through run_scenario's interrupt flag, so its files are
-// written whole up to where it stopped; shutdown() cancels every run and waits for them.
-// A run whose client is gone is cancelled the same way: one whose status() nobody has asked
-// for client_timeout seconds (queued or running; the page polls while it shows a run).
-#include <atomic>
-#include <chrono>
-#include <condition_variable>
-#include <cstddef>
-#include <deque>
+// The studio's scenario runs: each a job (job_queue.hpp) run by run_scenario (the function
+// `bipedsim run` calls) into its own folder, log.csv and summary.json as the command writes
+// them. A run is cancelled through run_scenario's interrupt flag, so its files are written
+// whole up to where it stopped; so is one whose client is gone (nobody asked its status for
+// client_timeout seconds).
 #include <filesystem>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "scenario/scenario.hpp"
+#include "studio/job_queue.hpp"
 
 namespace bipedsim::studio {
-
-inline constexpr int kRunningAtOnce = 2;
-inline constexpr std::size_t kMaxQueued = 16;
-inline constexpr double kDefaultClientTimeout_s = 30.0;
-
-enum class RunState { queued, running, done, failed };
-const char* to_string(RunState state);
 
 /// What GET /api/runs/ID says.
 struct RunStatus {
@@ -44,9 +27,6 @@ class RunQueue {
  public:
   /// client_timeout_s: a run not asked about for this long is cancelled (> 0; inf: never).
   explicit RunQueue(double client_timeout_s = kDefaultClientTimeout_s);
-  ~RunQueue();  ///< shutdown()
-  RunQueue(const RunQueue&) = delete;
-  RunQueue& operator=(const RunQueue&) = delete;
 
   /// Queues a loaded scenario to run into runs_root/ID (made when it starts); returns ID (16
   /// hex characters). Throws Refusal(429) when kMaxQueued runs already wait, Refusal(503) after
@@ -57,27 +37,12 @@ class RunQueue {
   std::optional<RunStatus> status(const std::string& id);
   /// Cancels a queued or running run (a running one stops at its next output sample and keeps
   /// its files, summary.json saying interrupted: true). False for an unknown id.
-  bool cancel(const std::string& id);
+  bool cancel(const std::string& id) { return jobs_.cancel(id); }
   /// Cancels every run, waits for the running ones to finish writing, stops the workers.
-  void shutdown();
+  void shutdown() { jobs_.shutdown(); }
 
  private:
-  struct Job;
-  using Clock = std::chrono::steady_clock;
-  void work();
-  void run(Job& job);
-  void watch_clients();
-  void cancel_locked(const std::shared_ptr<Job>& job, const std::string& why);
-
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;
-  std::map<std::string, std::shared_ptr<Job>> jobs_;
-  std::deque<std::shared_ptr<Job>> waiting_;
-  std::condition_variable wake_watcher_;
-  bool stopping_ = false;
-  double client_timeout_s_;
-  Clock::duration client_timeout_;
-  std::vector<std::thread> workers_;  ///< and the client watcher
+  JobQueue jobs_;
 };
 
 }  // namespace bipedsim::studio

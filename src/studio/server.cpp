@@ -92,7 +92,9 @@ bool loopback_host(const std::string& host) {
 }
 
 StudioServer::StudioServer(StudioOptions options)
-    : options_(std::move(options)), runs_(options_.client_timeout_s) {
+    : options_(std::move(options)),
+      runs_(options_.client_timeout_s),
+      tunes_(options_.client_timeout_s) {
   std::error_code error;
   const fs::path workspace = fs::canonical(options_.workspace, error);
   if (error || !fs::is_directory(workspace))
@@ -125,6 +127,7 @@ bool StudioServer::serve() { return http_.listen_after_bind(); }
 
 void StudioServer::stop() {
   runs_.shutdown();
+  tunes_.shutdown();
   http_.stop();
 }
 
@@ -157,9 +160,7 @@ void StudioServer::add_routes() {
     return Json{{"version", options_.version}, {"initial_path", options_.initial_path},
                 {"workspace", options_.workspace.filename().string()}};
   }));
-  http_.Post(R"(/api/tune/([a-z_]+))", json_handler([](const Request& req, Response&) {
-    return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));
-  }));
+  add_tune_routes();
   add_run_routes();
   add_file_routes();
 }
@@ -188,6 +189,33 @@ void StudioServer::add_page_routes() {
     res.set_header("Cache-Control", "no-cache");
     res.set_content(file->second.body, file->second.content_type);
   });
+}
+
+// POST /api/tune/RIG runs in the request; POST /api/tune/RIG/auto queues the same request with
+// "auto": true as a job, polled at /api/tune/jobs/ID.
+void StudioServer::add_tune_routes() {
+  http_.Post(R"(/api/tune/([a-z_]+))", json_handler([](const Request& req, Response&) {
+    return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));
+  }));
+  http_.Post(R"(/api/tune/([a-z_]+)/auto)", json_handler([this](const Request& req, Response& res) {
+    Json body = parse_json_body(req.body);
+    body["auto"] = true;
+    const std::string id = tunes_.submit(parse_tune_request(req.matches[1].str(), body));
+    res.status = 202;
+    return Json{{"id", id}};
+  }));
+  const auto unknown = [](const Request& req) {
+    return Refusal(404, fmt::format("no auto-tune job '{}'", req.matches[1].str()));
+  };
+  http_.Get(R"(/api/tune/jobs/([0-9a-f]+))", json_handler([this, unknown](const Request& req, Response&) {
+    std::optional<Json> s = tunes_.status(req.matches[1].str());
+    if (!s) throw unknown(req);
+    return std::move(*s);
+  }));
+  http_.Delete(R"(/api/tune/jobs/([0-9a-f]+))", json_handler([this, unknown](const Request& req, Response&) {
+    if (!tunes_.cancel(req.matches[1].str())) throw unknown(req);
+    return Json{{"cancelled", true}};
+  }));
 }
 
 void StudioServer::add_run_routes() {

@@ -1,7 +1,7 @@
 #pragma once
 // The studio's HTTP server (docs/studio.md): cpp-httplib serving the page and the JSON API over
 // plain HTTP on a loopback address, every request checked first (request_checks.hpp), runs in a
-// RunQueue, requests on a bounded pool of threads.
+// RunQueue, auto-tunes in TuneJobs, requests on a bounded pool of threads.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -9,6 +9,7 @@
 
 #include "studio/page_files.hpp"
 #include "studio/run_queue.hpp"
+#include "studio/tune_jobs.hpp"
 
 #include <httplib.h>
 // httplib.h includes <resolv.h>, whose macro _res would rewrite Eigen's parameters of that name
@@ -25,7 +26,8 @@ struct StudioOptions {
   int port = 0;                           ///< 0: a free one
   std::string token;                      ///< empty: new_token()
   std::string version;                    ///< GET /api/health's
-  /// A run nobody asks about (GET /api/runs/ID, its log or summary) for this long is cancelled.
+  /// A run nobody asks about (GET /api/runs/ID, its log or summary) for this long is cancelled,
+  /// and so is an auto-tune job nobody polls.
   double client_timeout_s = kDefaultClientTimeout_s;
   /// Opened by the page first (a scenario or a run folder in the workspace); "" for none.
   std::string initial_path;
@@ -58,6 +60,7 @@ class StudioServer {
  private:
   void add_routes();
   void add_page_routes();
+  void add_tune_routes();
   void add_run_routes();
   void add_file_routes();
 
@@ -66,6 +69,7 @@ class StudioServer {
   PageFiles page_;
   httplib::Server http_;
   RunQueue runs_;
+  TuneJobs tunes_;
 };
 
 }  // namespace bipedsim::studio

@@ -220,9 +220,9 @@ Json columns_json(const CsvTable& table, const std::vector<std::size_t>& rows) {
   return j;
 }
 
-Json run_tune_request(const TuneRequest& request) {
+Json run_tune_request(const TuneRequest& request, const AutoTuneControl& control) {
   if (const auto* servo = std::get_if<0>(&request)) {
-    const auto run = run_or_tune(servo->rig, servo->requirements, servo->automatic);
+    const auto run = run_or_tune(servo->rig, servo->requirements, servo->automatic, control);
     const FrequencyResponse freq = servo_frequency_response(run.rig);
     Json j = tune_json(run, servo->requirements, freq);
     j["response"] = response_json(run.result.response, "angle_rad", servo->max_points);
@@ -230,13 +230,13 @@ Json run_tune_request(const TuneRequest& request) {
     return j;
   }
   if (const auto* ground = std::get_if<1>(&request)) {
-    const auto run = run_or_tune(ground->rig, ground->requirements, ground->automatic);
+    const auto run = run_or_tune(ground->rig, ground->requirements, ground->automatic, control);
     Json j = tune_json(run, ground->requirements);
     j["response"] = response_json(run.result.response, "height_m", ground->max_points);
     return j;
   }
   const auto& friction = std::get<2>(request);
-  const auto run = run_or_tune(friction.rig, friction.requirements, friction.automatic);
+  const auto run = run_or_tune(friction.rig, friction.requirements, friction.automatic, control);
   Json j = tune_json(run, friction.requirements);
   j["response"] = response_json(run.result.response, "slide_m", friction.max_points);
   return j;

@@ -38,8 +38,9 @@ TuneRequest parse_tune_request(std::string_view rig, const Json& body);
 
 /// tune_json of the run, plus "response" {"value_column", "time_s", "value", every other column}
 /// reduced to about max_points rows that keep every peak (report/figure_data's rows_to_draw),
-/// plus, for the servo, "bode" {omega_rad_s, freq_hz, L_mag_db, ...: arrays}. Throws InputError.
-Json run_tune_request(const TuneRequest& request);
+/// plus, for the servo, "bode" {omega_rad_s, freq_hz, L_mag_db, ...: arrays}. Throws InputError;
+/// `control` watches and stops the search of "auto" (AutoTuneCancelled).
+Json run_tune_request(const TuneRequest& request, const AutoTuneControl& control = {});
 
 /// The columns of `table` at `rows` (all rows when empty), one array a column.
 Json columns_json(const CsvTable& table, const std::vector<std::size_t>& rows = {});
