@@ -11,3 +11,4 @@ foreach(bench_source ${BENCH_SOURCES})
   target_link_libraries(${bench_name} PRIVATE bipedsim_all mujoco::mujoco benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE BIPEDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+target_link_libraries(studio_bench PRIVATE bipedsim_studio)  # the studio's server, in-process
