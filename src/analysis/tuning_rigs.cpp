@@ -102,6 +102,9 @@ ServoRigResult run_servo_rig(const ServoRig& rig) {
 
   ServoRigResult r;
   r.response = ResponseTable({"time_s", "angle_rad", "desired_rad", "error_rad", "torque_Nm"});
+  // Every output sample and the end (at most 1e7 rows reserved: a plot's worth and more).
+  r.response.reserve(static_cast<std::size_t>(
+      std::min(1e7, rig.sim.duration_s * rig.sim.output_rate_hz + 2.0)));
   RobotOutputs out = system.make_outputs();
   r.sim = simulate(system, state, sim_options(rig.sim), [&](const SimState& s) {
     system.evaluate(s.time_s, s, out);

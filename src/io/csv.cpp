@@ -159,6 +159,10 @@ void CsvTable::add_row(std::initializer_list<double> row) {
   for (double v : row) values[i++].push_back(v);
 }
 
+void CsvTable::reserve(std::size_t rows) {
+  for (auto& column : values) column.reserve(rows);
+}
+
 int CsvTable::column_index(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i] == name) return static_cast<int>(i);

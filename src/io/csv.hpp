@@ -59,6 +59,8 @@ struct CsvTable {
   explicit CsvTable(std::vector<std::string> names);
   /// Appends one row: a value a column, in the columns' order.
   void add_row(std::initializer_list<double> row);
+  /// Room for `rows` rows in every column (no reallocation while they are added).
+  void reserve(std::size_t rows);
 
   std::size_t rows() const { return values.empty() ? 0 : values.front().size(); }
   /// Index of a column by name, -1 when absent.

@@ -174,20 +174,31 @@ TuneRequest friction_request(Fields& f, const Json& body) {
   return r;
 }
 
+// One column's values at `rows` (all rows when empty).
+Json column_json(const std::vector<double>& v, const std::vector<std::size_t>& rows) {
+  Json values = Json::array();
+  auto& array = values.get_ref<Json::array_t&>();
+  array.reserve(rows.empty() ? v.size() : rows.size());
+  if (rows.empty()) {
+    for (const double x : v) array.push_back(number_or_null(x));
+  } else {
+    for (const std::size_t r : rows) array.push_back(number_or_null(v[r]));
+  }
+  return values;
+}
+
 Json response_json(const ResponseTable& response, const std::string& value_column, int max_points) {
   const std::vector<double>& time = response.column("time_s");
-  std::vector<std::vector<double>> series;
-  for (std::size_t c = 1; c < response.columns.size(); ++c) series.push_back(response.values[c]);
+  const std::vector<std::vector<double>> series(response.values.begin() + 1, response.values.end());
   // rows_to_draw keeps at most 2 + 2 S rows a bin (S series): at most max_points rows.
   const int bins = std::max(1, max_points / static_cast<int>(2 + 2 * series.size()));
   const std::vector<std::size_t> rows = rows_to_draw(time, series, bins);
-  Json columns = columns_json(response, rows);
   Json j;
   j["value_column"] = value_column;
-  j["time_s"] = columns["time_s"];
-  j["value"] = columns[value_column];
-  for (auto it = columns.begin(); it != columns.end(); ++it)
-    if (it.key() != "time_s") j[it.key()] = it.value();
+  j["time_s"] = column_json(time, rows);
+  j["value"] = column_json(response.column(value_column), rows);
+  for (std::size_t c = 1; c < response.columns.size(); ++c)
+    j[response.columns[c]] = column_json(response.values[c], rows);
   return j;
 }
 
@@ -207,16 +218,8 @@ TuneRequest parse_tune_request(std::string_view rig, const Json& body) {
 
 Json columns_json(const CsvTable& table, const std::vector<std::size_t>& rows) {
   Json j = Json::object();
-  for (std::size_t c = 0; c < table.columns.size(); ++c) {
-    Json values = Json::array();
-    const std::vector<double>& v = table.values[c];
-    if (rows.empty()) {
-      for (const double x : v) values.push_back(number_or_null(x));
-    } else {
-      for (const std::size_t r : rows) values.push_back(number_or_null(v[r]));
-    }
-    j[table.columns[c]] = std::move(values);
-  }
+  for (std::size_t c = 0; c < table.columns.size(); ++c)
+    j[table.columns[c]] = column_json(table.values[c], rows);
   return j;
 }
 
