@@ -34,7 +34,9 @@ Latency measure(const StudioServer& server, int clients, int requests, int max_p
   for (int c = 0; c < clients; ++c)
     threads.emplace_back([&, c] {
       httplib::Client client("127.0.0.1", server.port());
-      client.set_default_headers({{"X-Studio-Token", server.token()}});
+      // As chromium asks: httplib would answer with brotli, unless the server says otherwise.
+      client.set_default_headers({{"X-Studio-Token", server.token()},
+                                  {"Accept-Encoding", "gzip, deflate, br"}});
       client.set_read_timeout(60, 0);
       for (int i = 0; i < requests; ++i) {
         const double kp = 241.0 * (1.0 + 1e-3 * (c * requests + i));  // a slider move each

@@ -15,7 +15,7 @@ TEST_F(StudioTest, HealthSaysOkAndTheVersion) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
   EXPECT_EQ(body(r), (Json{{"ok", true}, {"version", "test"}}));
-  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json; charset=utf-8");
 }
 
 TEST_F(StudioTest, TheIndexPageSetsTheTokenCookieAndTheCookieIsATokenToo) {

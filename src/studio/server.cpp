@@ -26,9 +26,12 @@ namespace {
 using Request = httplib::Request;
 using Response = httplib::Response;
 
+// With a charset, httplib (Debian's, built with brotli and zlib) leaves the answer uncompressed:
+// it compresses "application/json" exactly, with brotli when the browser accepts it, which took
+// ~180 ms of a 100 kB tune answer, on a loopback where bytes cost nothing.
 void send_json(Response& res, int status, const Json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(), "application/json; charset=utf-8");
 }
 
 void send_error(Response& res, int status, const std::string& message) {
