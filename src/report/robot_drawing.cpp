@@ -10,58 +10,6 @@
 namespace bipedsim {
 
 // ---------------------------------------------------------------------------------------------
-// Poses from the log
-
-RobotLogReader::RobotLogReader(const Model& model, CsvTable log) : log_(std::move(log)) {
-  if (log_.rows() == 0) throw InputError("the log has no rows: nothing to draw");
-  time_ = log_.column("time_s");
-  for (const std::string& name : model.coordinate_names()) {
-    const int c = log_.column_index(name);
-    if (c < 0)
-      throw InputError(fmt::format("the log has no column '{}' (a coordinate of model '{}'): is "
-                                   "it the log of a run of this model?",
-                                   name, model.name()));
-    q_columns_.push_back(c);
-  }
-  for (const Point& p : model.spec().points) {
-    fz_columns_.push_back(log_.column_index(p.name + "_fz_N"));
-    contact_columns_.push_back(log_.column_index(p.name + "_contact"));
-    fx_columns_.push_back(p.friction ? log_.column_index(p.body + "_fx_N") : -1);
-  }
-}
-
-double RobotLogReader::value(int column, std::size_t row, double weight) const {
-  const auto& v = log_.values[static_cast<std::size_t>(column)];
-  if (weight <= 0.0 || row + 1 >= v.size()) return v[row];
-  return v[row] + weight * (v[row + 1] - v[row]);
-}
-
-RobotPose RobotLogReader::pose_at(double t_s) const {
-  t_s = std::clamp(t_s, time_.front(), time_.back());
-  // The last row at or before t, and how far t is towards the next.
-  const auto after = std::upper_bound(time_.begin(), time_.end(), t_s);
-  const std::size_t row = after == time_.begin() ? 0 : static_cast<std::size_t>(after - time_.begin()) - 1;
-  double weight = 0.0;
-  if (row + 1 < time_.size() && time_[row + 1] > time_[row])
-    weight = (t_s - time_[row]) / (time_[row + 1] - time_[row]);
-  RobotPose pose;
-  pose.time_s = t_s;
-  pose.q.resize(static_cast<Eigen::Index>(q_columns_.size()));
-  for (std::size_t i = 0; i < q_columns_.size(); ++i)
-    pose.q[static_cast<Eigen::Index>(i)] = value(q_columns_[i], row, weight);
-  for (std::size_t p = 0; p < fz_columns_.size(); ++p) {
-    const double fz = fz_columns_[p] >= 0 ? value(fz_columns_[p], row, weight) : 0.0;
-    const double fx = fx_columns_[p] >= 0 ? value(fx_columns_[p], row, weight) : 0.0;
-    pose.point_force_N.emplace_back(std::isfinite(fx) ? fx : 0.0, std::isfinite(fz) ? fz : 0.0);
-    // A flag is not interpolated: the nearer row says.
-    const std::size_t nearest = weight < 0.5 ? row : std::min(row + 1, time_.size() - 1);
-    pose.point_in_contact.push_back(contact_columns_[p] >= 0 &&
-                                    value(contact_columns_[p], nearest, 0.0) > 0.5);
-  }
-  return pose;
-}
-
-// ---------------------------------------------------------------------------------------------
 // Views
 
 View fit_view(double center_x_m, int width_px, int height_px, double robot_height_m) {
@@ -76,17 +24,6 @@ View fit_view(double center_x_m, int width_px, int height_px, double robot_heigh
 }
 
 namespace {
-
-// Placement of a body's frame in the world for the last forward_kinematics call.
-Transform2 body_to_world(const Model& model, const DynamicsData& data, int body) {
-  const BodyFrame& frame = model.body_frames()[static_cast<std::size_t>(body)];
-  return frame.link < 0 ? frame.in_link : data.to_world[static_cast<std::size_t>(frame.link)] * frame.in_link;
-}
-
-bool ends_with(const std::string& s, const char* suffix) {
-  const std::size_t n = std::char_traits<char>::length(suffix);
-  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
-}
 
 }  // namespace
 
@@ -113,82 +50,16 @@ double model_height_m(const Model& model) {
   return std::max(0.5, top - bottom);
 }
 
-double force_scale_for(const Model& model, double length_m) {
-  const double weight_N = model.total_mass_kg() * model.gravity_mps2();
-  return weight_N > 0 ? length_m / weight_N : 1e-3;
-}
-
 namespace {
 
 struct Rgb {
   double r, g, b;
 };
 
-// Left limbs light and drawn first (behind), right limbs dark and last: the two legs overlap
-// in the plane, and this is how a viewer on the robot's right sees them.
-enum class Side { left, centre, right };
-Side side_of(const std::string& body) {
-  if (ends_with(body, "_l") || ends_with(body, "_left")) return Side::left;
-  if (ends_with(body, "_r") || ends_with(body, "_right")) return Side::right;
-  return Side::centre;
-}
-
-// Each body's side. By name when any body's name says it (_l, _left, _r, _right); else from the
-// tree: the first body from the root with two child chains that end in contact points (the
-// pelvis of a biped) gives its first such chain the left side and its second the right.
-std::vector<Side> body_sides(const ModelSpec& spec) {
-  const std::size_t n = spec.bodies.size();
-  std::vector<Side> sides(n, Side::centre);
-  bool named = false;
-  for (std::size_t b = 0; b < n; ++b) {
-    sides[b] = side_of(spec.bodies[b].name);
-    named = named || sides[b] != Side::centre;
-  }
-  if (named) return sides;
-  auto index = [&](const std::string& name) {
-    for (std::size_t b = 0; b < n; ++b)
-      if (spec.bodies[b].name == name) return static_cast<int>(b);
-    return -1;
-  };
-  std::vector<std::vector<int>> children(n);
-  std::vector<int> roots, parent(n, -1);
-  for (const Joint& j : spec.joints) {
-    const int child = index(j.child), up = index(j.parent);
-    if (child < 0) continue;
-    parent[static_cast<std::size_t>(child)] = up;
-    if (up < 0) roots.push_back(child);
-    else children[static_cast<std::size_t>(up)].push_back(child);
-  }
-  std::vector<char> has_points(n, 0);  // the body or one below it carries a contact point
-  for (const Point& point : spec.points)
-    for (int b = index(point.body); b >= 0; b = parent[static_cast<std::size_t>(b)])
-      has_points[static_cast<std::size_t>(b)] = 1;
-  auto mark = [&](int top, Side side, auto&& self) -> void {
-    sides[static_cast<std::size_t>(top)] = side;
-    for (int c : children[static_cast<std::size_t>(top)]) self(c, side, self);
-  };
-  for (std::vector<int> level = roots; !level.empty();) {
-    std::vector<int> next;
-    for (int b : level) {
-      std::vector<int> legs;
-      for (int c : children[static_cast<std::size_t>(b)])
-        if (has_points[static_cast<std::size_t>(c)]) legs.push_back(c);
-      if (legs.size() >= 2) {
-        mark(legs[0], Side::left, mark);
-        mark(legs[1], Side::right, mark);
-        return sides;
-      }
-      next.insert(next.end(), children[static_cast<std::size_t>(b)].begin(),
-                  children[static_cast<std::size_t>(b)].end());
-    }
-    level = std::move(next);
-  }
-  return sides;
-}
-Rgb fill_of(Side s) {
+Rgb fill_of(BodySide s) {
   switch (s) {
-    case Side::left: return {0.62, 0.76, 0.93};
-    case Side::right: return {0.17, 0.38, 0.72};
+    case BodySide::left: return {0.62, 0.76, 0.93};
+    case BodySide::right: return {0.17, 0.38, 0.72};
     default: return {0.62, 0.62, 0.64};
   }
 }
@@ -250,63 +121,46 @@ void draw_ground(const Painter& p, int width_px, int height_px, const View& view
   }
 }
 
-void draw_body(const Painter& p, const Model& model, const DynamicsData& data, int b, Side side) {
+void draw_body(const Painter& p, const BodyGeometry& g) {
   cairo_t* cr = p.cr();
-  const Body& body = model.spec().bodies[static_cast<std::size_t>(b)];
-  const Transform2 t = body_to_world(model, data, b);
-  const Rgb fill = fill_of(side);
+  const Rgb fill = fill_of(g.side);
   const Rgb edge{0.10, 0.12, 0.18};
-  const Shape& s = body.shape;
-  switch (s.kind) {
-    case Shape::Kind::segment: {
+  const std::vector<Vec2>& v = g.points_m;
+  switch (g.kind) {
+    case BodyGeometry::Kind::segment: {
       // The outline first, a little wider, then the fill: a limb with a dark edge.
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-      const double width = std::max(3.0, p.px(2 * s.radius_m));
+      const double width = std::max(3.0, p.px(2 * g.radius_m));
       for (int pass = 0; pass < 2; ++pass) {
         cairo_set_line_width(cr, pass == 0 ? width + 2.0 : width);
         pass == 0 ? p.color(edge) : p.color(fill);
-        p.move(t.apply(s.from_m));
-        p.line(t.apply(s.to_m));
+        p.move(v[0]);
+        p.line(v[1]);
         cairo_stroke(cr);
       }
       break;
     }
-    case Shape::Kind::box: {
-      const Vec2 h = s.size_m / 2;
-      const Vec2 c = s.center_m;
-      p.move(t.apply(c + Vec2(-h.x(), -h.y())));
-      p.line(t.apply(c + Vec2(h.x(), -h.y())));
-      p.line(t.apply(c + Vec2(h.x(), h.y())));
-      p.line(t.apply(c + Vec2(-h.x(), h.y())));
+    case BodyGeometry::Kind::polygon: {
+      p.move(v[0]);
+      for (std::size_t i = 1; i < v.size(); ++i) p.line(v[i]);
       cairo_close_path(cr);
       p.fill_and_outline(fill, edge, 1.5);
       break;
     }
-    case Shape::Kind::circle: {
-      const Vec2 c = t.apply(s.center_m);
+    case BodyGeometry::Kind::circle: {
       cairo_new_sub_path(cr);
-      cairo_arc(cr, p.x(c.x()), p.y(c.y()), std::max(2.0, p.px(s.radius_m)), 0, 2 * M_PI);
+      cairo_arc(cr, p.x(v[0].x()), p.y(v[0].y()), std::max(2.0, p.px(g.radius_m)), 0, 2 * M_PI);
       p.fill_and_outline(fill, edge, 1.5);
       break;
     }
-    case Shape::Kind::none: {
-      // No shape in the model: segments from the body's origin to the joints it carries and
-      // to its points (the sole of a foot), which is the body's skeleton.
+    case BodyGeometry::Kind::skeleton: {
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_set_line_width(cr, 4.0);
       p.color(fill);
-      const Vec2 origin = t.origin;
-      for (const Joint& j : model.spec().joints)
-        if (j.parent == body.name) p.move(origin), p.line(t.apply(j.origin_m));
-      std::vector<Vec2> sole;
-      for (const Point& pt : model.spec().points)
-        if (pt.body == body.name) sole.push_back(t.apply(pt.position_m));
-      for (const Vec2& q : sole) p.move(origin), p.line(q);
-      for (std::size_t i = 1; i < sole.size(); ++i) p.move(sole[i - 1]), p.line(sole[i]);
+      for (std::size_t i = 0; i + 1 < v.size(); i += 2) p.move(v[i]), p.line(v[i + 1]);
       cairo_stroke(cr);
       cairo_new_sub_path(cr);
-      const Vec2 com = t.apply(body.com_m);
-      cairo_arc(cr, p.x(com.x()), p.y(com.y()), 3.0, 0, 2 * M_PI);
+      cairo_arc(cr, p.x(g.com_m.x()), p.y(g.com_m.y()), 3.0, 0, 2 * M_PI);
       cairo_fill(cr);
       break;
     }
@@ -346,38 +200,28 @@ void draw_scene(cairo_t* cr, const Model& model, DynamicsData& data, const Robot
   const Painter p(cr, view, width_px);
   draw_ground(p, width_px, height_px, view);
 
-  forward_kinematics(model, pose.q, VecX(), data);
-  const auto& spec = model.spec();
-  const std::vector<Side> sides = body_sides(spec);
-  for (Side side : {Side::left, Side::centre, Side::right})
-    for (std::size_t b = 0; b < spec.bodies.size(); ++b)
-      if (sides[b] == side) draw_body(p, model, data, static_cast<int>(b), side);
+  const SceneGeometry scene = scene_geometry(model, data, pose, force_scale_m_per_N);
+  for (BodySide side : {BodySide::left, BodySide::centre, BodySide::right})
+    for (const BodyGeometry& body : scene.bodies)
+      if (body.side == side) draw_body(p, body);
 
-  // Joints: a small ring at each revolute joint (the origin of the body it carries).
-  for (const Joint& j : spec.joints) {
-    if (j.type != JointType::revolute) continue;
-    const Vec2 at = body_to_world(model, data, model.body_index(j.child)).origin;
+  // Joints: a small ring at each revolute joint.
+  for (const Vec2& at : scene.joints_m) {
     cairo_new_sub_path(cr);
     cairo_arc(cr, p.x(at.x()), p.y(at.y()), std::max(2.5, p.px(0.012)), 0, 2 * M_PI);
     p.fill_and_outline({1, 1, 1}, {0.1, 0.1, 0.1}, 1.2);
   }
 
-  // Contact points (red when in contact) and the ground's force on each, as an arrow; an arrow
-  // is capped at a metre so an impact's spike stays inside the picture.
-  for (std::size_t i = 0; i < spec.points.size(); ++i) {
-    const Point& pt = spec.points[i];
-    const Vec2 at = body_to_world(model, data, model.body_index(pt.body)).apply(pt.position_m);
-    Vec2 arrow = pose.point_force_N[i] * force_scale_m_per_N;
-    if (arrow.norm() > 1.0) arrow *= 1.0 / arrow.norm();
-    draw_arrow(p, at, at + arrow, {0.85, 0.15, 0.10});
+  // Contact points (red when in contact) and the ground's force on each, as an arrow.
+  for (const PointGeometry& pt : scene.points) {
+    draw_arrow(p, pt.at_m, pt.at_m + pt.arrow_m, {0.85, 0.15, 0.10});
     cairo_new_sub_path(cr);
-    cairo_arc(cr, p.x(at.x()), p.y(at.y()), 3.0, 0, 2 * M_PI);
-    p.fill_and_outline(pose.point_in_contact[i] ? Rgb{0.85, 0.15, 0.10} : Rgb{1, 1, 1},
-                       {0.1, 0.1, 0.1}, 1.0);
+    cairo_arc(cr, p.x(pt.at_m.x()), p.y(pt.at_m.y()), 3.0, 0, 2 * M_PI);
+    p.fill_and_outline(pt.in_contact ? Rgb{0.85, 0.15, 0.10} : Rgb{1, 1, 1}, {0.1, 0.1, 0.1}, 1.0);
   }
 
   // Centre of mass: a quartered disc, the usual mark.
-  const Vec2 com = center_of_mass(model, data);
+  const Vec2 com = scene.com_m;
   const double r = std::max(4.0, p.px(0.02));
   const double cx = p.x(com.x()), cy = p.y(com.y());
   cairo_new_sub_path(cr);
@@ -401,7 +245,7 @@ void draw_scene(cairo_t* cr, const Model& model, DynamicsData& data, const Robot
   cairo_move_to(cr, width_px - ext.x_advance - 0.4 * font, 1.3 * font);
   cairo_show_text(cr, text.top_right.c_str());
   const double weight_N = model.total_mass_kg() * model.gravity_mps2();
-  if (text.force_legend && !spec.points.empty() && weight_N > 0) {
+  if (text.force_legend && !model.spec().points.empty() && weight_N > 0) {
     cairo_set_font_size(cr, 0.8 * font);
     const std::string legend = fmt::format("force arrow: robot weight {:.0f} N", weight_N);
     const double arrow_px = std::min(p.px(weight_N * force_scale_m_per_N), 0.3 * height_px);
