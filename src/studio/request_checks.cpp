@@ -185,9 +185,10 @@ RunRequest parse_run_request(const Json& body) {
   for (auto it = body.begin(); it != body.end(); ++it) {
     const std::string& key = it.key();
     const Json& value = it.value();
-    if (key == "scenario" || key == "scenario_text") {
+    if (key == "scenario" || key == "scenario_text" || key == "folder") {
       if (!value.is_string()) throw Refusal(400, fmt::format("{}: expected a string", key));
-      (key == "scenario" ? r.scenario_path : r.scenario_text) = value.get<std::string>();
+      (key == "scenario" ? r.scenario_path : key == "folder" ? r.folder : r.scenario_text) =
+          value.get<std::string>();
     } else if (key == "set") {
       if (!value.is_object()) throw Refusal(400, "set: expected an object {key: value}");
       for (auto s = value.begin(); s != value.end(); ++s) {
@@ -197,12 +198,15 @@ RunRequest parse_run_request(const Json& body) {
                                                            : s.value().dump());
       }
     } else {
-      throw Refusal(400, fmt::format("unknown field '{}'; expected scenario or scenario_text, "
-                                     "and set", key));
+      throw Refusal(400, fmt::format("unknown field '{}'; expected scenario, scenario_text or "
+                                     "folder, and set", key));
     }
   }
-  if (r.scenario_path.has_value() == r.scenario_text.has_value())
-    throw Refusal(400, "expected exactly one of scenario (a path in the workspace) and scenario_text");
+  if (r.scenario_path.has_value() + r.scenario_text.has_value() + r.folder.has_value() != 1)
+    throw Refusal(400, "expected exactly one of scenario (a path in the workspace), scenario_text "
+                       "and folder (a run folder in the workspace)");
+  if (r.folder && !r.sets.empty())
+    throw Refusal(400, "set: a run folder opens as it was run, without overrides");
   return r;
 }
 

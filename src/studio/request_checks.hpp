@@ -102,14 +102,16 @@ inline constexpr int kMaxLogPoints = 1000000;
 LogQuery parse_log_query(const std::optional<std::string>& columns,
                          const std::optional<std::string>& max_points);
 
-/// POST /api/runs: the scenario (a workspace path) or its text, and the --set overrides.
+/// POST /api/runs: the scenario (a workspace path) or its text, and the --set overrides; or a
+/// run folder (`bipedsim run`'s: log.csv, summary.json, model.yaml) to open as a finished run.
 struct RunRequest {
   std::optional<std::string> scenario_path;
   std::optional<std::string> scenario_text;
+  std::optional<std::string> folder;
   std::vector<std::pair<std::string, std::string>> sets;  ///< key, YAML value text
 };
-/// Refusal(400) unless exactly one of "scenario" (a string) and "scenario_text" (a string) is
-/// given, "set" (optional) is an object of scalars, and nothing else is.
+/// Refusal(400) unless exactly one of "scenario", "scenario_text" and "folder" (strings) is
+/// given, "set" (optional, not with a folder) is an object of scalars, and nothing else is.
 RunRequest parse_run_request(const Json& body);
 
 /// PUT /api/files: the body is the file's text. Refusal(400) when it is not UTF-8 text (a NUL).

@@ -59,14 +59,29 @@ std::string RunQueue::submit(Scenario scenario, std::vector<Override> overrides,
     throw Refusal(429, fmt::format("{} runs are waiting already (at most {}; {} run at once): "
                                    "wait for one to end or cancel one", waiting_.size(),
                                    kMaxQueued, kRunningAtOnce));
-  do job->id = new_token().substr(0, 16);
-  while (jobs_.count(job->id));
-  job->folder = runs_root / job->id;
-  job->last_asked = Clock::now();
-  jobs_[job->id] = job;
+  job->folder = runs_root / add_locked(job);
   waiting_.push_back(job);
   wake_.notify_one();
   return job->id;
+}
+
+std::string RunQueue::add_locked(const std::shared_ptr<Job>& job) {
+  do job->id = new_token().substr(0, 16);
+  while (jobs_.count(job->id));
+  job->last_asked = Clock::now();
+  jobs_[job->id] = job;
+  return job->id;
+}
+
+std::string RunQueue::open_finished(const std::filesystem::path& folder,
+                                    std::shared_ptr<const Model> model) {
+  auto job = std::make_shared<Job>();
+  job->scenario.model = std::move(model);
+  job->folder = folder;
+  job->state = RunState::done;
+  std::lock_guard lock(mutex_);
+  if (stopping_) throw Refusal(503, "the studio is stopping");
+  return add_locked(job);
 }
 
 std::optional<RunStatus> RunQueue::status(const std::string& id) {
@@ -83,6 +98,7 @@ std::optional<RunStatus> RunQueue::status(const std::string& id) {
   }
   s.folder = job->folder;
   s.cancelled = job->cancel.load();
+  s.model = job->scenario.model;
   if (s.state == RunState::done) {
     s.progress = 1.0;
   } else if (s.state == RunState::running) {

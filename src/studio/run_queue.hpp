@@ -38,6 +38,7 @@ struct RunStatus {
   std::string error;      ///< failed: why (the library's message); empty otherwise
   std::filesystem::path folder;
   bool cancelled = false;
+  std::shared_ptr<const Model> model;  ///< the robot that runs (its frames are drawn of it)
 };
 
 class RunQueue {
@@ -53,6 +54,9 @@ class RunQueue {
   /// shutdown.
   std::string submit(Scenario scenario, std::vector<Override> overrides,
                      const std::filesystem::path& runs_root);
+  /// A run folder that `bipedsim run` (or the studio) wrote, as a finished run (state done) of
+  /// `model`: its summary, log and frames are served like a run's. Never cancelled.
+  std::string open_finished(const std::filesystem::path& folder, std::shared_ptr<const Model> model);
   /// nullopt for an unknown id. Each call is the client's sign of life (client_timeout_s).
   std::optional<RunStatus> status(const std::string& id);
   /// Cancels a queued or running run (a running one stops at its next output sample and keeps
@@ -68,6 +72,7 @@ class RunQueue {
   void run(Job& job);
   void watch_clients();
   void cancel_locked(const std::shared_ptr<Job>& job, const std::string& why);
+  std::string add_locked(const std::shared_ptr<Job>& job);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;

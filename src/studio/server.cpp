@@ -11,12 +11,14 @@
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
+#include "core/input_file.hpp"
 #include "io/csv.hpp"
 #include "report/figure_data.hpp"
 #include "report/run_progress.hpp"
 #include "studio/index_page.hpp"
 #include "studio/request_checks.hpp"
 #include "studio/tune_api.hpp"
+#include "studio/walk_api.hpp"
 #include "studio/workspace_api.hpp"
 
 namespace bipedsim::studio {
@@ -80,6 +82,37 @@ Json log_json(std::istream& log, const fs::path& name, const LogQuery& q) {
   Json j = Json::object();
   for (const auto& name : q.columns) j[name] = all[name];
   return j;
+}
+
+// The log of a run: while it runs, the rows written so far once there is one (then the header is
+// whole); when it has just ended, log.csv is the same rows and more. Refusal(409) before a row.
+std::ifstream open_log(const RunStatus& s, const std::string& id) {
+  std::ifstream log;
+  const fs::path partial = s.folder / "log.csv.partial";
+  if (s.state == RunState::running && std::isfinite(last_logged_time_s(partial))) log.open(partial);
+  if (!log.is_open() && s.state != RunState::queued) log.open(s.folder / "log.csv");
+  if (!log.is_open())
+    throw Refusal(409, fmt::format("run '{}' has no log rows yet ({})", id, to_string(s.state)));
+  return log;
+}
+
+// The overrides of a request's "set"; Refusal(403) for limits.*: the studio keeps the scenario's.
+std::vector<Override> overrides_of(const RunRequest& r) {
+  std::vector<Override> overrides;
+  for (const auto& [key, value] : r.sets) {
+    if (key.rfind("limits.", 0) == 0)
+      throw Refusal(403, fmt::format("set.{}: the studio keeps the scenario's limits", key));
+    overrides.push_back(Override{key, value});
+  }
+  return overrides;
+}
+
+// A body's field `key` taken out of it (for endpoints that add fields to POST /api/runs's).
+Json take_field(Json& body, const char* key) {
+  if (!body.contains(key)) return nullptr;
+  Json value = body[key];
+  body.erase(key);
+  return value;
 }
 
 }  // namespace
@@ -161,6 +194,7 @@ void StudioServer::add_routes() {
     return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));
   }));
   add_run_routes();
+  add_walk_routes();
   add_file_routes();
 }
 
@@ -193,20 +227,15 @@ void StudioServer::add_page_routes() {
 void StudioServer::add_run_routes() {
   http_.Post("/api/runs", json_handler([this](const Request& req, Response& res) {
     const RunRequest r = parse_run_request(parse_json_body(req.body));
-    std::vector<Override> overrides;
-    for (const auto& [key, value] : r.sets) {
-      if (key.rfind("limits.", 0) == 0)
-        throw Refusal(403, fmt::format("set.{}: the studio keeps the scenario's limits", key));
-      overrides.push_back(Override{key, value});
-    }
     const fs::path& ws = options_.workspace;
+    res.status = 202;
+    if (r.folder) return Json{{"id", open_run_folder(confine(ws, *r.folder))}};
+    const std::vector<Override> overrides = overrides_of(r);
     Scenario scenario =
         r.scenario_path ? load_confined_scenario(ws, confine(ws, *r.scenario_path), overrides)
                         : load_confined_scenario(ws, *r.scenario_text, ws / "scenario_text.yaml",
                                                  overrides);
-    const std::string id = runs_.submit(std::move(scenario), overrides, ws / "results" / "studio");
-    res.status = 202;
-    return Json{{"id", id}};
+    return Json{{"id", runs_.submit(std::move(scenario), overrides, ws / "results" / "studio")}};
   }));
   const auto status_of = [this](const Request& req) {
     const auto s = runs_.status(req.matches[1].str());
@@ -232,22 +261,65 @@ void StudioServer::add_run_routes() {
   }));
   http_.Get(R"(/api/runs/([0-9a-f]+)/log)", json_handler([status_of](const Request& req, Response&) {
     const LogQuery q = parse_log_query(param(req, "columns"), param(req, "max_points"));
-    const RunStatus s = status_of(req);
-    std::ifstream log;
-    const fs::path partial = s.folder / "log.csv.partial";
-    // Running: the rows written so far, once there is one (then the header is whole); when the
-    // run has just ended, log.csv is the same rows and more.
-    if (s.state == RunState::running && std::isfinite(last_logged_time_s(partial))) log.open(partial);
-    if (!log.is_open() && s.state != RunState::queued) log.open(s.folder / "log.csv");
-    if (!log.is_open())
-      throw Refusal(409, fmt::format("run '{}' has no log rows yet ({})", req.matches[1].str(),
-                                     to_string(s.state)));
+    std::ifstream log = open_log(status_of(req), req.matches[1].str());
     return log_json(log, "log.csv", q);
   }));
   http_.Delete(R"(/api/runs/([0-9a-f]+))", json_handler([this](const Request& req, Response&) {
     if (!runs_.cancel(req.matches[1].str()))
       throw Refusal(404, fmt::format("no run '{}'", req.matches[1].str()));
     return Json{{"cancelled", true}};
+  }));
+}
+
+std::string StudioServer::open_run_folder(const fs::path& folder) {
+  const std::string name = workspace_relative(options_.workspace, folder);
+  for (const char* file : {"log.csv", "summary.json", "model.yaml"})
+    if (!fs::exists(folder / file))
+      throw Refusal(404, fmt::format("{}: no run folder (it has no {}; `bipedsim run` writes "
+                                     "log.csv, summary.json and model.yaml)", name, file));
+  const std::string model_name = name + "/model.yaml";
+  auto model = std::make_shared<const Model>(load_model_from_string(
+      read_input_file(folder / "model.yaml", "the model file", "a YAML model file", kMaxYamlFileBytes),
+      model_name));
+  return runs_.open_finished(folder, std::move(model));
+}
+
+// GET /api/runs/ID/frames, POST /api/gait, POST /api/save (walk_api.hpp).
+void StudioServer::add_walk_routes() {
+  http_.Get(R"(/api/runs/([0-9a-f]+)/frames)", json_handler([this](const Request& req, Response&) {
+    const FramesQuery q = parse_frames_query(param(req, "from_s"), param(req, "to_s"), param(req, "fps"));
+    const auto s = runs_.status(req.matches[1].str());
+    if (!s) throw Refusal(404, fmt::format("no run '{}'", req.matches[1].str()));
+    std::ifstream log = open_log(*s, req.matches[1].str());
+    return frames_json(*s->model, log, "log.csv", q);
+  }));
+  http_.Post("/api/gait", json_handler([this](const Request& req, Response&) {
+    Json body = parse_json_body(req.body);
+    Json gait = take_field(body, "gait");
+    if (gait.is_null()) gait = Json::object();
+    if (!gait.is_object()) throw Refusal(400, "gait: expected an object {parameter: number}");
+    std::vector<std::pair<std::string, double>> changes;
+    for (const auto& item : gait.items()) {
+      if (!item.value().is_number())
+        throw Refusal(400, fmt::format("gait.{}: expected a number", item.key()));
+      changes.emplace_back(item.key(), item.value().get<double>());
+    }
+    const RunRequest r = parse_run_request(body);
+    if (!r.scenario_path) throw Refusal(400, "scenario: expected the path of the scenario to plan for");
+    const fs::path& ws = options_.workspace;
+    const Scenario scenario = load_confined_scenario(ws, confine(ws, *r.scenario_path), overrides_of(r));
+    return plan_gait(ws, scenario, changes, ws / "results" / "studio" / "gait" / new_token().substr(0, 16));
+  }));
+  http_.Post("/api/save", json_handler([this](const Request& req, Response&) {
+    Json body = parse_json_body(req.body);
+    const Json to = take_field(body, "to"), overwrite = take_field(body, "overwrite");
+    if (!to.is_string()) throw Refusal(400, "to: expected the path to save the scenario as");
+    if (!overwrite.is_null() && !overwrite.is_boolean()) throw Refusal(400, "overwrite: expected true or false");
+    const RunRequest r = parse_run_request(body);
+    if (!r.scenario_path) throw Refusal(400, "scenario: expected the path of the scenario to save");
+    const fs::path& ws = options_.workspace;
+    return save_scenario(ws, confine(ws, *r.scenario_path), overrides_of(r),
+                         confine(ws, to.get<std::string>()), overwrite.is_boolean() && overwrite.get<bool>());
   }));
 }
 

@@ -59,7 +59,10 @@ class StudioServer {
   void add_routes();
   void add_page_routes();
   void add_run_routes();
+  void add_walk_routes();
   void add_file_routes();
+  /// POST /api/runs {"folder"}: the run folder opened as a finished run; its id.
+  std::string open_run_folder(const std::filesystem::path& folder);
 
   StudioOptions options_;
   int port_ = 0;
