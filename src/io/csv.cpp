@@ -240,11 +240,13 @@ std::vector<std::pair<std::string, int>> record_cells(std::string line, std::ist
                                                       int& line_number) {
   std::vector<std::pair<std::string, int>> cells(1, {"", 1});
   bool quoted = false;
+  std::size_t line_begin = 0;  // where the physical line holding i begins
   for (std::size_t i = 0;; ++i) {
     if (i == line.size()) {
       std::string next;
       if (!quoted || !std::getline(in, next)) break;
       ++line_number;
+      line_begin = line.size() + 1;
       line += '\n' + next;
     }
     const char c = line[i];
@@ -254,8 +256,6 @@ std::vector<std::pair<std::string, int>> record_cells(std::string line, std::ist
     } else if (c == '"') {
       quoted = !quoted;
     } else if (c == ',' && !quoted) {
-      const std::size_t line_start = line.rfind('\n', i);
-      const std::size_t line_begin = line_start == std::string::npos ? 0 : line_start + 1;
       cells.push_back({"", static_cast<int>(i - line_begin) + 2});
     } else {
       cells.back().first += c;
