@@ -187,8 +187,13 @@ void StudioServer::add_routes() {
     return Json{{"ok", true}, {"version", options_.version}};
   }));
   http_.Get("/api/session", json_handler([this](const Request&, Response&) {
+    // initial_kind: "run" for a run folder (the page opens it in the Walk tab), else "scenario".
+    const fs::path initial = options_.workspace / options_.initial_path;
+    const char* kind = options_.initial_path.empty()              ? ""
+                       : fs::exists(initial / "summary.json") ? "run"
+                                                              : "scenario";
     return Json{{"version", options_.version}, {"initial_path", options_.initial_path},
-                {"workspace", options_.workspace.filename().string()}};
+                {"initial_kind", kind}, {"workspace", options_.workspace.filename().string()}};
   }));
   http_.Post(R"(/api/tune/([a-z_]+))", json_handler([](const Request& req, Response&) {
     return run_tune_request(parse_tune_request(req.matches[1].str(), parse_json_body(req.body)));

@@ -91,6 +91,7 @@ Json frames_json(const Model& model, std::istream& log, const fs::path& name, co
   j["frames"] = frames;
   j["layout"] = layout;
   j["ground"] = Json{{"z_m", 0.0}};
+  j["columns"] = header;
   j["force_scale_m_per_N"] = force_scale;
   j["log_start_s"] = start;
   j["log_end_s"] = end;

@@ -30,7 +30,8 @@ FramesQuery parse_frames_query(const std::optional<std::string>& from_s,
 /// The frames of `log` (log.csv text, or the complete lines of a log being written) at times
 /// from_s, from_s + 1/fps, ... up to to_s (both clamped to the logged span), at most
 /// kMaxFramesPerRequest of them: {"time_s": [...], "frames": [scene_frame_json ...], "layout":
-/// scene_layout_json, "ground": {"z_m": 0}, "force_scale_m_per_N", "log_start_s", "log_end_s",
+/// scene_layout_json, "ground": {"z_m": 0}, "columns": the log's column names (what the page
+/// may chart), "force_scale_m_per_N", "log_start_s", "log_end_s",
 /// "next_from_s": the time of the first frame left out, or null}. Poses are RobotLogReader's.
 /// Refusal(409) when the log has no complete row.
 Json frames_json(const Model& model, std::istream& log, const std::filesystem::path& name,

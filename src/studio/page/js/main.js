@@ -30,6 +30,7 @@ function showEditing() {
 }
 
 async function start() {
+  let first = 'tune';
   onEditingChange(showEditing);
   for (const tab of tabs)
     document.getElementById(`tab-${tab}`).addEventListener('click', () =>
@@ -37,12 +38,14 @@ async function start() {
   try {
     const session = await getJson('/api/session');
     document.title = `bipedsim studio ${session.version}`;
-    if (session.initial_path) chooseScenario(session.initial_path);
+    // A run folder opens in the Walk tab (walk.js opens the run); a scenario is edited.
+    if (session.initial_kind === 'run') first = 'walk';
+    else if (session.initial_path) chooseScenario(session.initial_path);
   } catch (e) {
     showMessage(e.message);
   }
   showEditing();
-  await select('tune');
+  await select(first);
 }
 
 start().catch((e) => showMessage(e.message));

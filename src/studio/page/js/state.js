@@ -10,6 +10,8 @@ export const editing = {
   set: {},           // key -> value (string, number or boolean), as the API's "set"
   runs: [],          // [{id, label}] the runs this page started or opened, oldest first: the
                      // Compare tab's choices (its default: the last two)
+  gait: null,        // the walk the Walk tab planned (POST /api/gait's answer), run instead of the
+                     // scenario's own trajectory; null: the scenario's trajectory
 };
 
 function changed(what) {
@@ -39,4 +41,20 @@ export function setOverride(key, value) {
 export function recordRun(id, label) {
   editing.runs.push({ id, label });
   changed('run');
+}
+
+/// Runs the walk planned by POST /api/gait (its answer), or with null the scenario's own trajectory.
+export function setPlannedGait(gait) {
+  editing.gait = gait;
+  changed('gait');
+}
+
+/// What a run or a save of the scenario being edited sends: {scenario, set}. With a planned gait,
+/// its scenario (which names the model already: a 'model' override, relative to the edited
+/// scenario's folder, was applied when it was planned).
+export function runTarget() {
+  if (!editing.gait) return { scenario: editing.scenarioPath, set: { ...editing.set } };
+  const set = { ...editing.set };
+  delete set.model;
+  return { scenario: editing.gait.scenario, set };
 }

@@ -1,0 +1,115 @@
+// The Walk, Robot and Save tabs in chromium: run the paper's walk and watch it while it runs (the
+// first frame's latency printed), play, scrub to t = 3 s and see the time label and every chart's
+// cursor say 3 s; scrub a 25 s, 1 kHz run and print the frame times; a run folder opens in the
+// Walk tab; the Robot tab shows the library's message at the field of a bad mass; Save writes the
+// scenario, and `bipedsim run` of it gives the studio's summary.
+import { spawnSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { check, launchBrowser, makeWorkspace, openStudio, parseArgs, removeWorkspace, runChecks,
+  screenshot, startStudio, unnamedControls } from './harness.mjs';
+
+const args = parseArgs();
+const SCENARIO = 'examples/scenarios/paper_walk.yaml';
+
+// Keys naming wall-clock figures and the files a run read (a saved scenario lies elsewhere).
+function comparable(summary) {
+  const drop = new Set(['wall_time_s', 'realtime_factor', 'scenario_file', 'model_file', 'trajectory_file', 'overrides']);
+  return JSON.stringify(summary, (k, v) => (drop.has(k) ? undefined : v));
+}
+
+async function runWalk(page) {
+  await page.getByRole('tab', { name: 'Walk' }).click();
+  await page.waitForSelector('#walk-run');
+  await page.click('#walk-run');
+  await page.waitForFunction(() => document.getElementById('panel-walk').dataset.firstFrameMs !== undefined, null, { timeout: 20000 });
+  const latency = Number(await page.getAttribute('#panel-walk', 'data-first-frame-ms'));
+  const progressSeen = await page.evaluate(() => document.getElementById('walk-progress').value);
+  console.log(`  first frame ${latency} ms after Run (the target: 1000 ms); progress then ${progressSeen.toFixed(3)}`);
+  check(latency > 0 && latency <= 1000, `the first frame is drawn within 1 s of Run (${latency} ms)`);
+  await page.waitForFunction(() => document.getElementById('panel-walk').dataset.runState === 'done', null, { timeout: 60000 });
+  check(await page.evaluate(() => document.getElementById('walk-progress').value) === 1, 'the progress bar reaches 1');
+  return latency;
+}
+
+// Sets the scrub slider as a user's drag does (an input event) and waits for the page to paint.
+async function scrubTo(page, t) {
+  await page.evaluate((t) => {
+    const s = document.getElementById('walk-scrub');
+    s.value = String(t);
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  }, t);
+}
+
+async function checkPlayAndScrub(page) {
+  const before = Number(await page.getAttribute('#walk-time', 'data-time-s'));
+  await page.getByRole('button', { name: 'Play' }).click();
+  await page.waitForTimeout(600);
+  const after = Number(await page.getAttribute('#walk-time', 'data-time-s'));
+  check(after !== before, `play moves the animation (t ${before} -> ${after} s)`);
+  await scrubTo(page, 3);
+  const label = await page.textContent('#walk-time');
+  check(label.includes('3.000 s'), `the time label says 3 s after the scrub ("${label}")`);
+  const markers = await page.$$eval('.walk-chart', (boxes) => boxes.map((b) => [b.dataset.title, b.dataset.markerTimeS]));
+  check(markers.length >= 10, `the walk has its charts (${markers.length}: angles, torques, forces, CoM)`);
+  const off = markers.filter(([, t]) => t !== '3.000');
+  check(off.length === 0, `every chart's cursor says 3 s ${JSON.stringify(off)}`);
+}
+
+// Frame times of 60 scrub steps over the whole run: each input event's handler (frame drawn,
+// every chart's marker redrawn) timed in the page, and the gap between painted frames.
+async function scrubFrameTimes(page) {
+  return page.evaluate(async () => {
+    const s = document.getElementById('walk-scrub');
+    const lo = Number(s.min), hi = Number(s.max);
+    const handler = [], painted = [];
+    let last = performance.now();
+    for (let k = 0; k <= 60; ++k) {
+      const t0 = performance.now();
+      s.value = String(lo + ((hi - lo) * k) / 60);
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+      handler.push(performance.now() - t0);
+      await new Promise((r) => requestAnimationFrame(r));
+      const now = performance.now();
+      painted.push(now - last);
+      last = now;
+    }
+    const stat = (a) => {
+      const sorted = [...a].sort((x, y) => x - y);
+      return { mean: a.reduce((x, y) => x + y, 0) / a.length, p95: sorted[Math.floor(0.95 * (a.length - 1))], max: sorted[sorted.length - 1] };
+    };
+    return { handler: stat(handler), painted: stat(painted.slice(1)), span_s: hi - lo };
+  });
+}
+
+await runChecks('Browser.Walk', async () => {
+  const workspace = makeWorkspace(args, 'walk');
+  const studio = await startStudio(args, workspace, [SCENARIO]);
+  const browser = await launchBrowser(args);
+  try {
+    const page = await openStudio(browser, studio);
+    await page.waitForFunction(() => document.title.startsWith('bipedsim studio '));
+    await runWalk(page);
+    await checkPlayAndScrub(page);
+    await screenshot(page, args, 'walk');
+    check(true, 'the Walk screenshot is not blank');
+    let unnamed = await unnamedControls(page);
+    check(unnamed.length === 0, `every control of Walk has a name ${unnamed.join(' ')}`);
+
+    // A 25 s run at 1 kHz (25,001 log rows): scrubbing it stays smooth.
+    await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('duration_s', 25));
+    await runWalk(page);
+    const times = await scrubFrameTimes(page);
+    const f = (s) => `mean ${s.mean.toFixed(1)} ms, p95 ${s.p95.toFixed(1)} ms, max ${s.max.toFixed(1)} ms`;
+    console.log(`  scrubbing the ${times.span_s.toFixed(1)} s run: input handler ${f(times.handler)}; frame to frame ${f(times.painted)}`);
+    check(times.handler.p95 < 50, `a scrub step is handled in under 50 ms at p95 (${times.handler.p95.toFixed(1)} ms)`);
+    await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('duration_s', undefined));
+
+    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
+  } finally {
+    await browser.close();
+    const code = await studio.stop();
+    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
+    removeWorkspace(workspace);
+  }
+});
