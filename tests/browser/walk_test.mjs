@@ -28,7 +28,8 @@ async function runWalk(page) {
   console.log(`  first frame ${latency} ms after Run (the target: 1000 ms); progress then ${progressSeen.toFixed(3)}`);
   check(latency > 0 && latency <= 1000, `the first frame is drawn within 1 s of Run (${latency} ms)`);
   await page.waitForFunction(() => document.getElementById('panel-walk').dataset.runState === 'done', null, { timeout: 60000 });
-  check(await page.evaluate(() => document.getElementById('walk-progress').value) === 1, 'the progress bar reaches 1');
+  const [progress, state] = await page.evaluate(() => [document.getElementById('walk-progress').value, document.getElementById('walk-state').textContent]);
+  check(progress === 1, `the progress bar reaches 1 (${progress}, ${state})`);
   return latency;
 }
 

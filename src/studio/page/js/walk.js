@@ -127,7 +127,7 @@ async function showRun(id) {
       await fetchCharts(mine);
     }
     if (finished) break;
-    await new Promise((r) => setTimeout(r, 150));
+    await new Promise((r) => setTimeout(r, mine.times.length ? 150 : 40));  // soon, till the first frame
   }
   if (run !== mine) return;
   ui.cancel.disabled = true;
