@@ -295,6 +295,12 @@ void StudioServer::add_walk_routes() {
     const FramesQuery q = parse_frames_query(param(req, "from_s"), param(req, "to_s"), param(req, "fps"));
     const auto s = runs_.status(req.matches[1].str());
     if (!s) throw Refusal(404, fmt::format("no run '{}'", req.matches[1].str()));
+    // Queued, or running before its first row: no frames yet (the page polls for them).
+    const bool waiting = s->state == RunState::queued ||
+                         (s->state == RunState::running && !std::isfinite(last_logged_time_s(s->folder / "log.csv.partial")));
+    if (waiting)
+      return Json{{"time_s", Json::array()}, {"frames", Json::array()}, {"layout", nullptr},
+                  {"next_from_s", nullptr}, {"log_end_s", nullptr}};
     std::ifstream log = open_log(*s, req.matches[1].str());
     return frames_json(*s->model, log, "log.csv", q);
   }));

@@ -143,9 +143,6 @@ Json save_scenario(const fs::path& workspace, const fs::path& from,
   const std::string ext = to.extension().string();
   if (ext != ".yaml" && ext != ".yml")
     throw Refusal(400, fmt::format("{}: a scenario is saved as .yaml or .yml", name));
-  std::error_code error;
-  if (!fs::is_directory(to.parent_path(), error))
-    throw Refusal(404, fmt::format("{}: its folder does not exist", name));
   const Scenario base = load_confined_scenario(workspace, from, overrides);
   const fs::path csv = fs::path(to).replace_extension(".csv");
   refuse_to_replace(workspace, to, overwrite);
@@ -160,6 +157,8 @@ Json save_scenario(const fs::path& workspace, const fs::path& from,
   std::string text = fmt::format("# Saved by bipedsim studio from {}", workspace_relative(workspace, from));
   for (const Override& o : overrides) text += fmt::format(" --set '{}={}'", o.key, o.value);
   text.append("\n").append(scenario_text_with_overrides(source, from.string(), all));
+  std::error_code error;
+  fs::create_directories(to.parent_path(), error);  // confined: inside the workspace
   if (!base.trajectory_path.empty() && fs::weakly_canonical(base.trajectory_path) != fs::weakly_canonical(csv))
     write_file_atomically(csv, read_input_file(base.trajectory_path, "the trajectory file",
                                                "a trajectory CSV file", kMaxCsvFileBytes));

@@ -50,8 +50,8 @@ Json plan_gait(const std::filesystem::path& workspace, const Scenario& scenario,
 /// POST /api/save: the scenario file `from` with `overrides` written into its YAML tree
 /// (scenario_text_with_overrides, as `--set` applies them) as `to` (.yaml or .yml), its model
 /// named relative to `to`'s folder and its trajectory copied beside it as `to` with .csv; the
-/// saved scenario is loaded before the response. Refusal(409) when a file would be replaced and
-/// not `overwrite`, 404 when `to`'s folder does not exist, 400 for another extension. Returns
+/// saved scenario is loaded before the response; `to`'s folder is made. Refusal(409) when a file
+/// would be replaced and not `overwrite`, 400 for another extension. Returns
 /// {"scenario", "trajectory" (or null), "bytes"}.
 Json save_scenario(const std::filesystem::path& workspace, const std::filesystem::path& from,
                    const std::vector<Override>& overrides, const std::filesystem::path& to,

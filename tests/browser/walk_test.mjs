@@ -83,6 +83,40 @@ async function scrubFrameTimes(page) {
   });
 }
 
+// A run with a changed gain, saved, then `bipedsim run` of the saved file: the same summary.
+async function checkSave(page, workspace) {
+  await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('servos.gains.kp', 250));
+  await runWalk(page);
+  const studioSummary = await page.evaluate(async () => {
+    const { editing } = await import('/page/js/state.js');
+    return (await fetch(`/api/runs/${editing.runs[editing.runs.length - 1].id}/summary`)).json();
+  });
+  await page.getByRole('tab', { name: 'Save' }).click();
+  await page.fill('#save-path', 'saved/walk_kp250.yaml');
+  await page.getByRole('button', { name: 'Save', exact: true }).click();
+  await page.waitForFunction(() => document.getElementById('save-result').dataset.saved);
+  check((await page.textContent('#save-result')).includes('saved/walk_kp250.yaml'), 'Save says what it wrote');
+  const problemsBefore = page.problems.length;
+  await page.getByRole('button', { name: 'Save', exact: true }).click();
+  await page.waitForFunction(() => !document.getElementById('message').hidden);
+  const refusal = await page.textContent('#message');
+  // The refusal's 409 is what chromium logs as a failed resource; it is expected here.
+  page.problems.splice(problemsBefore, page.problems.length - problemsBefore,
+    ...page.problems.slice(problemsBefore).filter((p) => !p.includes('status of 409')));
+  check(refusal.includes('exists'), `saving again without "Replace" is refused ("${refusal.slice(0, 80)}")`);
+  await screenshot(page, args, 'save');
+  const unnamed = await unnamedControls(page);
+  check(unnamed.length === 0, `every control of Save has a name ${unnamed.join(' ')}`);
+  const out = join(workspace, 'cli_run');
+  const cli = spawnSync(args.bipedsim, ['run', 'saved/walk_kp250.yaml', '--no-report', '--out', out], { cwd: workspace, encoding: 'utf8' });
+  check(cli.status === 0, `bipedsim run saved/walk_kp250.yaml exits 0 ${cli.stderr}`);
+  const cliSummary = JSON.parse(readFileSync(join(out, 'summary.json'), 'utf8'));
+  check(studioSummary.completed === true && cliSummary.servos === studioSummary.servos, 'both runs completed');
+  check(comparable(cliSummary) === comparable(studioSummary),
+    'bipedsim run of the saved scenario gives the studio run\'s summary (but for wall time and file names)');
+  await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('servos.gains.kp', undefined));
+}
+
 await runChecks('Browser.Walk', async () => {
   const workspace = makeWorkspace(args, 'walk');
   const studio = await startStudio(args, workspace, [SCENARIO]);
@@ -105,6 +139,8 @@ await runChecks('Browser.Walk', async () => {
     console.log(`  scrubbing the ${times.span_s.toFixed(1)} s run: input handler ${f(times.handler)}; frame to frame ${f(times.painted)}`);
     check(times.handler.p95 < 50, `a scrub step is handled in under 50 ms at p95 (${times.handler.p95.toFixed(1)} ms)`);
     await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('duration_s', undefined));
+
+    await checkSave(page, workspace);
 
     check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
   } finally {

@@ -139,14 +139,8 @@ async function showRun(id) {
 // Every frame logged since the last call (in chunks of the server's cap).
 async function fetchFrames(r) {
   for (;;) {
-    let answer;
-    try {
-      answer = await getJson(withQuery(`/api/runs/${r.id}/frames`, { from_s: r.nextFrom, fps: FPS }));
-    } catch (e) {
-      if (e.status === 409) return;  // no complete row yet
-      throw e;
-    }
-    if (run !== r) return;
+    const answer = await getJson(withQuery(`/api/runs/${r.id}/frames`, { from_s: r.nextFrom, fps: FPS }));
+    if (run !== r || !answer.layout) return;  // another run shown, or no row logged yet
     r.layout = answer.layout;
     r.columns = answer.columns;
     const from = r.nextFrom === undefined ? -Infinity : r.nextFrom - 1e-6;
