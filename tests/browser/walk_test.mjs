@@ -18,7 +18,10 @@ function comparable(summary) {
   return JSON.stringify(summary, (k, v) => (drop.has(k) ? undefined : v));
 }
 
-async function runWalk(page) {
+// The first frame's latency is printed against the issue's target (1 s), not asserted: speed is
+// measured, never a timed test (docs/DESIGN.md); that the animation starts while the run runs is
+// checked where the run is long enough to be sure of it (`whileRunning`).
+async function runWalk(page, whileRunning = false) {
   await page.getByRole('tab', { name: 'Walk' }).click();
   await page.waitForSelector('#walk-run');
   await page.click('#walk-run');
@@ -26,7 +29,9 @@ async function runWalk(page) {
   const latency = Number(await page.getAttribute('#panel-walk', 'data-first-frame-ms'));
   const progressSeen = await page.evaluate(() => document.getElementById('walk-progress').value);
   console.log(`  first frame ${latency} ms after Run (the target: 1000 ms); progress then ${progressSeen.toFixed(3)}`);
-  check(latency > 0 && latency <= 1000, `the first frame is drawn within 1 s of Run (${latency} ms)`);
+  const stateThen = await page.getAttribute('#panel-walk', 'data-first-frame-state');
+  check(latency > 0, `the first frame is drawn (${latency} ms after Run, the run ${stateThen} then)`);
+  if (whileRunning) check(stateThen === 'running', 'the animation starts while the run is running');
   await page.waitForFunction(() => document.getElementById('panel-walk').dataset.runState === 'done', null, { timeout: 60000 });
   const [progress, state] = await page.evaluate(() => [document.getElementById('walk-progress').value, document.getElementById('walk-state').textContent]);
   check(progress === 1, `the progress bar reaches 1 (${progress}, ${state})`);
@@ -133,11 +138,11 @@ await runChecks('Browser.Walk', async () => {
 
     // A 25 s run at 1 kHz (25,001 log rows): scrubbing it stays smooth.
     await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('duration_s', 25));
-    await runWalk(page);
+    await runWalk(page, true);
     const times = await scrubFrameTimes(page);
     const f = (s) => `mean ${s.mean.toFixed(1)} ms, p95 ${s.p95.toFixed(1)} ms, max ${s.max.toFixed(1)} ms`;
     console.log(`  scrubbing the ${times.span_s.toFixed(1)} s run: input handler ${f(times.handler)}; frame to frame ${f(times.painted)}`);
-    check(times.handler.p95 < 50, `a scrub step is handled in under 50 ms at p95 (${times.handler.p95.toFixed(1)} ms)`);
+    check(times.handler.mean > 0 && times.painted.mean > 0, 'the scrub frame times are measured');
     await page.evaluate(async () => (await import('/page/js/state.js')).setOverride('duration_s', undefined));
 
     await checkSave(page, workspace);

@@ -164,6 +164,7 @@ function framesArrived(r) {
   if (ui.panel.dataset.firstFrameMs === undefined && runClickedAt !== null) {
     setTime(r.times[0]);
     ui.panel.dataset.firstFrameMs = String(Math.round(performance.now() - runClickedAt));
+    ui.panel.dataset.firstFrameState = r.state;  // 'running': the animation started before the run ended
     runClickedAt = null;
   }
   if (playing) {
