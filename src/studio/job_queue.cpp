@@ -56,14 +56,29 @@ std::string JobQueue::submit(std::shared_ptr<QueuedJob> job) {
     throw Refusal(429, fmt::format("{} {} are waiting already (at most {}; {} run at once): "
                                    "wait for one to end or cancel one", waiting_.size(), what_,
                                    max_queued_, at_once_));
+  const std::string id = add_locked(entry);
+  waiting_.push_back(entry);
+  wake_.notify_one();
+  return id;
+}
+
+std::string JobQueue::add_finished(std::shared_ptr<QueuedJob> job) {
+  auto entry = std::make_shared<Entry>();
+  entry->job = std::move(job);
+  entry->state = RunState::done;
+  std::lock_guard lock(mutex_);
+  if (stopping_) throw Refusal(503, "the studio is stopping");
+  return add_locked(entry);
+}
+
+// A new id for the entry, entered under it (the caller holds the mutex).
+std::string JobQueue::add_locked(const std::shared_ptr<Entry>& entry) {
   std::string id;
   do id = new_token().substr(0, 16);
   while (entries_.count(id));
   entry->job->id_ = id;
   entry->last_asked = Clock::now();
   entries_[id] = entry;
-  waiting_.push_back(entry);
-  wake_.notify_one();
   return id;
 }
 

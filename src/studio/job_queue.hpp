@@ -61,6 +61,9 @@ class JobQueue {
   /// Queues the job and returns its id. Throws Refusal(429) when max_queued jobs already
   /// wait, Refusal(503) after shutdown.
   std::string submit(std::shared_ptr<QueuedJob> job);
+  /// Adds a job that is done already (its work() is never called) and returns its id: a
+  /// result made elsewhere, served like the queue's own. Refusal(503) after shutdown.
+  std::string add_finished(std::shared_ptr<QueuedJob> job);
   /// nullopt for an unknown id. Each call is the client's sign of life (client_timeout_s).
   std::optional<JobStatus> status(const std::string& id);
   /// Cancels a queued or running job. False for an unknown id.
@@ -75,6 +78,7 @@ class JobQueue {
   void run(Entry& entry);
   void watch_clients();
   void cancel_locked(const std::shared_ptr<Entry>& entry, const std::string& why);
+  std::string add_locked(const std::shared_ptr<Entry>& entry);
 
   std::string what_;
   int at_once_;

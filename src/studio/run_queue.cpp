@@ -9,13 +9,16 @@
 namespace bipedsim::studio {
 namespace {
 
+// A scenario run into runs_root/ID, or (folder given) a run folder written before, whose
+// scenario holds only its model.
 class RunJob : public QueuedJob {
  public:
-  RunJob(Scenario scenario, std::vector<Override> overrides, std::filesystem::path runs_root)
+  RunJob(Scenario scenario, std::vector<Override> overrides, std::filesystem::path runs_root,
+         std::filesystem::path folder = {})
       : scenario_(std::move(scenario)), overrides_(std::move(overrides)),
-        runs_root_(std::move(runs_root)) {}
+        runs_root_(std::move(runs_root)), folder_(std::move(folder)) {}
 
-  std::filesystem::path folder() const { return runs_root_ / id(); }
+  std::filesystem::path folder() const { return folder_.empty() ? runs_root_ / id() : folder_; }
   const Scenario& scenario() const { return scenario_; }
 
   std::string work(const std::atomic<bool>& cancel) override {
@@ -27,6 +30,7 @@ class RunJob : public QueuedJob {
   Scenario scenario_;
   std::vector<Override> overrides_;
   std::filesystem::path runs_root_;
+  std::filesystem::path folder_;
 };
 
 }  // namespace
@@ -38,11 +42,19 @@ std::string RunQueue::submit(Scenario scenario, std::vector<Override> overrides,
   return jobs_.submit(std::make_shared<RunJob>(std::move(scenario), std::move(overrides), runs_root));
 }
 
+std::string RunQueue::open_finished(const std::filesystem::path& folder,
+                                    std::shared_ptr<const Model> model) {
+  Scenario scenario;
+  scenario.model = std::move(model);
+  return jobs_.add_finished(std::make_shared<RunJob>(std::move(scenario), std::vector<Override>{},
+                                                     std::filesystem::path{}, folder));
+}
+
 std::optional<RunStatus> RunQueue::status(const std::string& id) {
   const std::optional<JobStatus> j = jobs_.status(id);
   if (!j) return std::nullopt;
   const auto& job = static_cast<const RunJob&>(*j->job);
-  RunStatus s{j->state, 0.0, j->error, job.folder(), j->cancelled};
+  RunStatus s{j->state, 0.0, j->error, job.folder(), j->cancelled, job.scenario().model};
   if (s.state == RunState::done) {
     s.progress = 1.0;
   } else if (s.state == RunState::running) {
