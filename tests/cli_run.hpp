@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <functional>
 #include <string>
 
 namespace bipedsim::cli_test {
@@ -28,9 +29,14 @@ inline std::string slurp(const fs::path& path) {
   return ss.str();
 }
 
-/// A fresh, empty folder <tmp>/bipedsim_<program>_<name>.
+/// A fresh, empty folder <tmp>/bipedsim_<tree>_<program>_<name>, where tree tells this build
+/// tree's tests from another's (a hash of the executable's path): two trees' suites run at once
+/// (a release and a sanitized tree, two worktrees) never share a folder.
 inline fs::path temp_dir(const std::string& program, const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bipedsim_" + program + "_" + name);
+  static const std::string tree =
+      std::to_string(std::hash<std::string>{}(BIPEDSIM_EXECUTABLE) % 1000000007u);
+  const fs::path dir =
+      fs::temp_directory_path() / ("bipedsim_" + tree + "_" + program + "_" + name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -15,6 +15,7 @@
 #include "core/input_error.hpp"
 #include "model/model.hpp"
 #include "scenario/scenario.hpp"
+#include "cli_run.hpp"
 
 namespace bipedsim {
 namespace {
@@ -253,8 +254,7 @@ TEST(Gait, WritesAScenarioThatLoads) {
   const auto model = paper_model();
   const std::string model_file = std::string(BIPEDSIM_SOURCE_DIR) + "/examples/models/paper_biped.yaml";
   const Gait gait = make_gait(*model, GaitParameters{});
-  const auto dir = std::filesystem::temp_directory_path() / "bipedsim_gait_test_files";
-  std::filesystem::remove_all(dir);
+  const auto dir = cli_test::temp_dir("gait_test", "files");
   const GaitFiles files = write_gait_files(*model, gait, model_file, dir / "sub", "mywalk");
   EXPECT_EQ(files.scenario.filename(), "mywalk.yaml");
   const Scenario s = load_scenario(files.scenario);

@@ -17,6 +17,7 @@
 #include "core/input_error.hpp"
 #include "model/model.hpp"
 #include "scenario/scenario.hpp"
+#include "cli_run.hpp"
 
 namespace {
 
@@ -28,10 +29,7 @@ const fs::path kModel = kRoot / "examples" / "models" / "paper_biped.yaml";
 const fs::path kStand = kRoot / "examples" / "scenarios" / "paper_stand.yaml";
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bipedsim_optimize_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cli_test::temp_dir("optimize_test", name);
 }
 
 std::string slurp(const fs::path& path) {

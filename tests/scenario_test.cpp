@@ -17,6 +17,7 @@
 
 #include "core/input_error.hpp"
 #include "scenario/runner.hpp"
+#include "cli_run.hpp"
 
 namespace bipedsim {
 namespace {
@@ -28,8 +29,8 @@ const fs::path kData = kRoot / "tests" / "data" / "scenarios";
 
 // A fresh empty folder under the build tree's temporary folder.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bipedsim_scenario_test_" + name);
-  fs::remove_all(dir);
+  const fs::path dir = cli_test::temp_dir("scenario_test", name);
+  fs::remove(dir);
   return dir;
 }
 

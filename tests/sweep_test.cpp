@@ -16,6 +16,7 @@
 #include "analysis/sweep.hpp"
 #include "core/input_error.hpp"
 #include "scenario/runner.hpp"
+#include "cli_run.hpp"
 
 namespace {
 
@@ -34,10 +35,7 @@ std::string slurp(const fs::path& path) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bipedsim_sweep_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cli_test::temp_dir("sweep_test", name);
 }
 
 struct Outcome {

@@ -19,6 +19,7 @@
 #include "core/input_error.hpp"
 #include "io/external_tool.hpp"
 #include "io/gnuplot.hpp"
+#include "cli_run.hpp"
 
 namespace bipedsim {
 namespace {
@@ -514,9 +515,7 @@ TEST(ServoFrequencyResponse, LinearizedFromTheEngineAsAPointPendulum) {
 }
 
 TEST(Plot, WritesTheCsvAndAGnuplotScript) {
-  const auto dir = std::filesystem::temp_directory_path() / "bipedsim_tuning_test_plot";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = cli_test::temp_dir("tuning_test", "plot");
   ServoRig rig;
   rig.sim.duration_s = 0.5;
   const ServoRigResult r = run_servo_rig(rig);

@@ -18,6 +18,7 @@
 #include "scenario/scenario.hpp"
 #include "scenario/walk.hpp"
 #include "sim/simulate.hpp"
+#include "cli_run.hpp"
 
 namespace bipedsim {
 namespace {
@@ -28,8 +29,8 @@ const fs::path kRoot = BIPEDSIM_SOURCE_DIR;
 const fs::path kPaperWalk = kRoot / "examples" / "scenarios" / "paper_walk.yaml";
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bipedsim_walk_test_" + name);
-  fs::remove_all(dir);
+  const fs::path dir = cli_test::temp_dir("walk_test", name);
+  fs::remove(dir);
   return dir;
 }
 
