@@ -1,10 +1,11 @@
 // libFuzzer target: a request to the studio's checks and parsers (src/studio/request_checks,
-// tune_api), without sockets. The input is
+// tune_api, walk_api's frames query), without sockets. The input is
 //
 //   METHOD\nPATH\nName: value\n...\n\nBODY
 //
 // (headers up to the first empty line). Each check may refuse only with a Refusal (an HTTP 4xx)
 // or the library's InputError; a path that confine() lets through lies inside the workspace.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "fuzz_input.hpp"
 #include "studio/request_checks.hpp"
 #include "studio/tune_api.hpp"
+#include "studio/walk_api.hpp"
 
 namespace {
 
@@ -63,6 +65,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   });
   refused_only_as_http([&] { (void)studio::parse_log_query(head.path, body.substr(0, 16)); });
+  refused_only_as_http([&] {
+    const std::size_t split = std::min<std::size_t>(12, body.size());
+    (void)studio::parse_frames_query(head.path, body.substr(0, split), body.substr(split, 8));
+  });
   refused_only_as_http([&] { studio::check_text_body(body); });
   refused_only_as_http([&] {
     const bipedsim::Json j = studio::parse_json_body(body);
