@@ -1,16 +1,10 @@
 // The Compare tab: two runs of the paper's walk, before and after a change of the servos' Kp,
 // overlaid; the table shows both runs' figures as their summaries give them.
-import { check, launchBrowser, makeWorkspace, openStudio, parseArgs, removeWorkspace, runChecks,
-  screenshot, startStudio, unnamedControls } from './harness.mjs';
+import { check, parseArgs, runChecks, screenshot, unnamedControls, withStudioPage } from './harness.mjs';
 
 const args = parseArgs();
 await runChecks('Browser.Compare', async () => {
-  const workspace = makeWorkspace(args, 'compare');
-  const studio = await startStudio(args, workspace);
-  const browser = await launchBrowser(args);
-  try {
-    const page = await openStudio(browser, studio);
-    await page.waitForFunction(() => document.title.startsWith('bipedsim studio '));
+  await withStudioPage(args, 'compare', [], async (page, studio, workspace) => {
     // Two short runs started as the Walk tab starts them, recorded as it records them.
     const summaries = await page.evaluate(async () => {
       const api = await import('/page/js/api.js');
@@ -47,10 +41,5 @@ await runChecks('Browser.Compare', async () => {
     check(unnamed.length === 0, `every control has a name ${unnamed.join(' ')}`);
     await screenshot(page, args, 'compare');
     check(true, 'the screenshot is not blank');
-    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
-  } finally {
-    await browser.close();
-    await studio.stop();
-    removeWorkspace(workspace);
-  }
+  });
 });

@@ -184,3 +184,24 @@ export function statusWithoutCookie(url) {
     get(url, (res) => { res.resume(); resolveStatus(res.statusCode); }).on('error', reject);
   });
 }
+
+/// The frame of every browser test: a fresh workspace, `bipedsim studio --no-open` on it (extra
+/// arguments after), chromium at its URL; then body(page, studio, workspace). Whatever happens,
+/// the browser is closed, the studio stopped with Ctrl-C (exit 0 checked) and the workspace
+/// removed; when body returns, the page must have logged no script error.
+export async function withStudioPage(args, name, extra, body) {
+  const workspace = makeWorkspace(args, name);
+  const studio = await startStudio(args, workspace, extra);
+  const browser = await launchBrowser(args);
+  try {
+    const page = await openStudio(browser, studio);
+    await page.waitForFunction(() => document.title.startsWith('bipedsim studio '));
+    await body(page, studio, workspace);
+    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
+  } finally {
+    await browser.close();
+    const code = await studio.stop();
+    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
+    removeWorkspace(workspace);
+  }
+}

@@ -1,16 +1,11 @@
 // The studio's page loads in chromium: the token's cookie admits it, every tab opens without a
 // script error, every control has a name, the screenshot is not blank, Ctrl-C ends with exit 0.
-import { check, launchBrowser, makeWorkspace, openStudio, parseArgs, removeWorkspace, runChecks,
-  screenshot, startStudio, statusWithoutCookie, unnamedControls } from './harness.mjs';
+import { check, parseArgs, runChecks, screenshot, statusWithoutCookie, unnamedControls,
+  withStudioPage } from './harness.mjs';
 
 const args = parseArgs();
 await runChecks('Browser.Page', async () => {
-  const workspace = makeWorkspace(args, 'page');
-  const studio = await startStudio(args, workspace, ['examples/scenarios/paper_walk.yaml']);
-  const browser = await launchBrowser(args);
-  try {
-    const page = await openStudio(browser, studio);
-    await page.waitForFunction(() => document.title.startsWith('bipedsim studio '));
+  await withStudioPage(args, 'page', ['examples/scenarios/paper_walk.yaml'], async (page, studio, workspace) => {
     check(true, `the page loaded: ${await page.title()}`);
     check((await page.textContent('#editing')).includes('examples/scenarios/paper_walk.yaml'),
       'the scenario given on the command line is the one being edited');
@@ -27,11 +22,5 @@ await runChecks('Browser.Page', async () => {
     check(true, 'the screenshot is not blank');
     const refused = await statusWithoutCookie(`http://127.0.0.1:${studio.port}/api/health`);
     check(refused === 403, `a request without the cookie is refused (${refused})`);
-    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
-  } finally {
-    await browser.close();
-    const code = await studio.stop();
-    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
-    removeWorkspace(workspace);
-  }
+  });
 });

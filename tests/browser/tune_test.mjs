@@ -3,8 +3,7 @@
 // auto-tune runs with progress seen between 0 and 1 and puts its gains into the sliders, "Use
 // these gains" changes what is being edited; the latency from a slider move to the redrawn
 // chart over 20 moves at the paper's gains is printed (no assertion on time).
-import { check, launchBrowser, makeWorkspace, openStudio, parseArgs, removeWorkspace, runChecks,
-  screenshot, startStudio, unnamedControls } from './harness.mjs';
+import { check, parseArgs, runChecks, screenshot, unnamedControls, withStudioPage } from './harness.mjs';
 
 const args = parseArgs();
 
@@ -20,11 +19,7 @@ const redraws = (page) => page.evaluate(() => Number(document.getElementById('tu
 const percentile = (sorted, p) => sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * p))];
 
 await runChecks('Browser.Tune', async () => {
-  const workspace = makeWorkspace(args, 'tune');
-  const studio = await startStudio(args, workspace, ['examples/scenarios/paper_walk.yaml']);
-  const browser = await launchBrowser(args);
-  try {
-    const page = await openStudio(browser, studio);
+  await withStudioPage(args, 'tune', ['examples/scenarios/paper_walk.yaml'], async (page, studio, workspace) => {
     await redrawn(page, 0);
     const rise0 = await page.textContent('#tune-value-rise_time_s');
     check(rise0 === '1.1735', `the paper's servo gains give the paper's rise time (${rise0} s)`);
@@ -107,11 +102,5 @@ await runChecks('Browser.Tune', async () => {
     await screenshot(page, args, 'tune_ground');
     const unnamed = await unnamedControls(page);
     check(unnamed.length === 0, `every control has a name ${unnamed.join(' ')}`);
-    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
-  } finally {
-    await browser.close();
-    const code = await studio.stop();
-    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
-    removeWorkspace(workspace);
-  }
+  });
 });

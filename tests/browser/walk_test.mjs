@@ -6,8 +6,7 @@
 import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { check, launchBrowser, makeWorkspace, openStudio, parseArgs, removeWorkspace, runChecks,
-  screenshot, startStudio, unnamedControls } from './harness.mjs';
+import { check, parseArgs, runChecks, screenshot, unnamedControls, withStudioPage } from './harness.mjs';
 
 const args = parseArgs();
 const SCENARIO = 'examples/scenarios/paper_walk.yaml';
@@ -123,12 +122,7 @@ async function checkSave(page, workspace) {
 }
 
 await runChecks('Browser.Walk', async () => {
-  const workspace = makeWorkspace(args, 'walk');
-  const studio = await startStudio(args, workspace, [SCENARIO]);
-  const browser = await launchBrowser(args);
-  try {
-    const page = await openStudio(browser, studio);
-    await page.waitForFunction(() => document.title.startsWith('bipedsim studio '));
+  await withStudioPage(args, 'walk', [SCENARIO], async (page, studio, workspace) => {
     await runWalk(page);
     await checkPlayAndScrub(page);
     await screenshot(page, args, 'walk');
@@ -147,11 +141,5 @@ await runChecks('Browser.Walk', async () => {
 
     await checkSave(page, workspace);
 
-    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
-  } finally {
-    await browser.close();
-    const code = await studio.stop();
-    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
-    removeWorkspace(workspace);
-  }
+  });
 });
