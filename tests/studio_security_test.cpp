@@ -120,6 +120,21 @@ TEST_F(StudioSecurityTest, AScenarioNamingFilesOutsideIsRefusedBeforeTheyAreRead
   EXPECT_EQ(fine->status, 202) << fine->body;
 }
 
+// A refusal quoting bytes of the request that are no UTF-8 (a path, a column, an endpoint) is
+// still a JSON answer with its 4xx status, the bytes written as U+FFFD.
+TEST_F(StudioSecurityTest, ARefusalQuotingBytesThatAreNoUtf8IsStillAnAnswer) {
+  auto c = client();
+  for (const char* target : {"/api/files?path=%FF%FE", "/api/model?path=a%C3", "/api/nothing%FF",
+                             "/api/runs/0123456789abcdef/frames?fps=%FF"}) {
+    const auto r = c.Get(target);
+    ASSERT_TRUE(r) << target;
+    EXPECT_GE(r->status, 400) << target;
+    EXPECT_LT(r->status, 500) << target << ": " << r->body;
+    const Json j = Json::parse(r->body);
+    EXPECT_NE(j["error"].get<std::string>().find("\xEF\xBF\xBD"), std::string::npos) << target;
+  }
+}
+
 TEST_F(StudioSecurityTest, BigBodiesAndBadJsonAreRefused) {
   auto c = client();
   const std::string big(studio::kMaxBodyBytes + 1, ' ');

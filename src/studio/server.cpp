@@ -33,7 +33,10 @@ using Response = httplib::Response;
 // ~180 ms of a 100 kB tune answer, on a loopback where bytes cost nothing.
 void send_json(Response& res, int status, const Json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json; charset=utf-8");
+  // Text that quotes a request (a path, a column name) may hold bytes that are no UTF-8: they
+  // are written as U+FFFD rather than failing the answer.
+  res.set_content(body.dump(-1, ' ', false, Json::error_handler_t::replace),
+                  "application/json; charset=utf-8");
 }
 
 void send_error(Response& res, int status, const std::string& message) {
