@@ -1,5 +1,6 @@
 #include "studio/scene_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bipedsim::studio {
@@ -32,7 +33,36 @@ void append_xz(Json& to, const Vec2& v) {
   to.push_back(rounded(v.y(), kLengthDecimals));
 }
 
+// The q index of the z coordinate of the first planar joint on the world; -1 for none.
+int base_z_coordinate(const Model& model) {
+  for (const Joint& j : model.spec().joints) {
+    if (j.type != JointType::planar || j.parent != "world") continue;
+    return model.coordinate_index(j.coordinates.size() == 3 ? j.coordinates[1] : j.name + "_z");
+  }
+  return -1;
+}
+
 }  // namespace
+
+Json standing_scene_json(const Model& model) {
+  const std::size_t n_points = model.spec().points.size();
+  RobotPose pose{0.0, VecX::Zero(model.nq()), std::vector<Vec2>(n_points, Vec2::Zero()),
+                 std::vector<bool>(n_points, false)};
+  DynamicsData data(model);
+  const int base_z = base_z_coordinate(model);
+  SceneGeometry g = scene_geometry(model, data, pose, force_scale_for(model));
+  if (base_z >= 0 && n_points > 0) {
+    double lowest_m = g.points.front().at_m.y();
+    for (const PointGeometry& p : g.points) lowest_m = std::min(lowest_m, p.at_m.y());
+    pose.q[base_z] = -lowest_m;
+    // On the ground to within a rounding of the frame's 1e-4 m.
+    for (std::size_t i = 0; i < n_points; ++i)
+      pose.point_in_contact[i] = g.points[i].at_m.y() - lowest_m < 1e-6;
+    g = scene_geometry(model, data, pose, force_scale_for(model));
+  }
+  return Json{{"layout", scene_layout_json(model, g)}, {"frame", scene_frame_json(g)},
+              {"ground", Json{{"z_m", 0.0}}}, {"base_z_m", rounded(base_z >= 0 ? pose.q[base_z] : 0.0, kLengthDecimals)}};
+}
 
 double rounded(double value, int decimals) {
   if (!std::isfinite(value)) return 0.0;  // JSON has no nan; a missing force draws nothing

@@ -15,6 +15,12 @@ Json scene_layout_json(const Model& model, const SceneGeometry& any_frame);
 /// arrow_z, in_contact 0/1] per point], "com": [x, z]}.
 Json scene_frame_json(const SceneGeometry& g);
 
+/// The robot standing: {"layout", "frame" (scene_frame_json), "ground": {"z_m": 0},
+/// "base_z_m"}: every coordinate 0 but the floating base's z (the first planar joint on the
+/// world), which puts the lowest contact point on the ground (base_z_m: 0 without such a base or
+/// without points). Points on the ground are in contact; no forces.
+Json standing_scene_json(const Model& model);
+
 /// `value` rounded to `decimals` decimal places (JSON prints the shortest text that reads back);
 /// 0 for nan and infinities.
 double rounded(double value, int decimals);

@@ -17,6 +17,7 @@
 #include "report/run_progress.hpp"
 #include "studio/index_page.hpp"
 #include "studio/request_checks.hpp"
+#include "studio/robot_api.hpp"
 #include "studio/tune_api.hpp"
 #include "studio/walk_api.hpp"
 #include "studio/workspace_api.hpp"
@@ -209,6 +210,7 @@ void StudioServer::add_routes() {
   add_run_routes();
   add_walk_routes();
   add_file_routes();
+  add_robot_routes();
 }
 
 // "/" is index.html (it sets the token's cookie from ?token=), "/page/FILE" the page's other
@@ -387,6 +389,56 @@ void StudioServer::add_file_routes() {
   http_.Get("/api/model", json_handler([this, path_param](const Request& req, Response&) {
     if (!req.has_param("path")) throw Refusal(400, "path: expected a model file (?path=FILE)");
     return model_json(options_.workspace, path_param(req));
+  }));
+}
+
+fs::path StudioServer::model_file_of(Json& body) const {
+  const fs::path& ws = options_.workspace;
+  const Json path = take_field(body, "path");
+  if (path.is_string() && !body.empty())
+    throw Refusal(400, fmt::format("{}: not with a path (expected path, edits)", body.items().begin().key()));
+  if (path.is_string()) return confine(ws, path.get<std::string>());
+  if (!path.is_null()) throw Refusal(400, "path: expected the model file's path");
+  const RunRequest r = parse_run_request(body);
+  if (!r.scenario_path) throw Refusal(400, "path: expected a model file, or scenario: a scenario whose model to edit");
+  const fs::path scenario = confine(ws, *r.scenario_path);
+  const std::string text = read_input_file(scenario, "the scenario file", "a YAML scenario file", kMaxYamlFileBytes);
+  const fs::path model = scenario_files(text, scenario.string(), overrides_of(r)).model;
+  if (model.empty()) throw Refusal(400, fmt::format("{}: the scenario names no model", *r.scenario_path));
+  if (!inside_workspace(ws, model))
+    throw Refusal(403, fmt::format("model: '{}' is outside the workspace", model.string()));
+  return fs::weakly_canonical(model);
+}
+
+// POST /api/model/check and /api/model/save (robot_api.hpp): a refusal at an edit names it.
+void StudioServer::add_robot_routes() {
+  const auto at_field = [](Response& res, const ModelEditError& e) {
+    res.status = 400;
+    return Json{{"error", e.what()}, {"field", e.field()}};
+  };
+  http_.Post("/api/model/check", json_handler([this, at_field](const Request& req, Response& res) {
+    Json body = parse_json_body(req.body);
+    const std::vector<ModelEdit> edits = parse_model_edits(take_field(body, "edits"));
+    const fs::path file = model_file_of(body);
+    try {
+      return check_model_edits(options_.workspace, file, edits);
+    } catch (const ModelEditError& e) {
+      return at_field(res, e);
+    }
+  }));
+  http_.Post("/api/model/save", json_handler([this, at_field](const Request& req, Response& res) {
+    Json body = parse_json_body(req.body);
+    const std::vector<ModelEdit> edits = parse_model_edits(take_field(body, "edits"));
+    const Json to = take_field(body, "to"), overwrite = take_field(body, "overwrite");
+    if (!to.is_string()) throw Refusal(400, "to: expected the path to save the model as");
+    if (!overwrite.is_null() && !overwrite.is_boolean()) throw Refusal(400, "overwrite: expected true or false");
+    const fs::path file = model_file_of(body);
+    try {
+      return save_edited_model(options_.workspace, file, edits, confine(options_.workspace, to.get<std::string>()),
+                               overwrite.is_boolean() && overwrite.get<bool>());
+    } catch (const ModelEditError& e) {
+      return at_field(res, e);
+    }
   }));
 }
 

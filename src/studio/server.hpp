@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "io/json.hpp"
 #include "studio/page_files.hpp"
 #include "studio/run_queue.hpp"
 #include "studio/tune_jobs.hpp"
@@ -64,6 +65,10 @@ class StudioServer {
   void add_run_routes();
   void add_walk_routes();
   void add_file_routes();
+  void add_robot_routes();
+  /// The model file a Robot request names: "path" (a model), or "scenario" with "set" (its
+  /// model: as the loader resolves it, overrides applied), confined; both fields taken out.
+  std::filesystem::path model_file_of(Json& body) const;
   /// POST /api/runs {"folder"}: the run folder opened as a finished run; its id.
   std::string open_run_folder(const std::filesystem::path& folder);
 

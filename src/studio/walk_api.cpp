@@ -126,17 +126,6 @@ Json plan_gait(const fs::path& workspace, const Scenario& scenario,
   return j;
 }
 
-namespace {
-
-void refuse_to_replace(const fs::path& workspace, const fs::path& file, bool overwrite) {
-  std::error_code error;
-  if (!overwrite && fs::exists(file, error))
-    throw Refusal(409, fmt::format("{}: the file exists; save with \"overwrite\": true to replace it",
-                                   workspace_relative(workspace, file)));
-}
-
-}  // namespace
-
 Json save_scenario(const fs::path& workspace, const fs::path& from,
                    const std::vector<Override>& overrides, const fs::path& to, bool overwrite) {
   const std::string name = workspace_relative(workspace, to);

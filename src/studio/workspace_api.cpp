@@ -13,6 +13,7 @@
 #include "model/plausibility.hpp"
 #include "scenario/scenario.hpp"
 #include "studio/request_checks.hpp"
+#include "studio/scene_json.hpp"
 
 namespace bipedsim::studio {
 namespace fs = std::filesystem;
@@ -125,7 +126,10 @@ Json list_folder(const fs::path& workspace, const fs::path& folder) {
 
 Json model_json(const fs::path& workspace, const fs::path& file) {
   const std::string text = read_input_file(file, "the model file", "a YAML model file", kMaxYamlFileBytes);
-  const std::string name = workspace_relative(workspace, file);
+  return model_text_json(workspace_relative(workspace, file), text);
+}
+
+Json model_text_json(const std::string& name, const std::string& text) {
   const ModelSpec spec = parse_model_spec(text, name);
   const Model model = load_model_from_string(text, name);  // the checks a run makes
   Json bodies = Json::array();
@@ -157,7 +161,15 @@ Json model_json(const fs::path& workspace, const fs::path& file) {
   j["joints"] = joints_json(spec);
   j["points"] = points;
   j["warnings"] = plausibility_warnings(spec);
+  j["standing"] = standing_scene_json(model);
   return j;
+}
+
+void refuse_to_replace(const fs::path& workspace, const fs::path& file, bool overwrite) {
+  std::error_code error;
+  if (!overwrite && fs::exists(file, error))
+    throw Refusal(409, fmt::format("{}: the file exists; save with \"overwrite\": true to replace it",
+                                   workspace_relative(workspace, file)));
 }
 
 Scenario load_confined_scenario(const fs::path& workspace, const std::string& text,

@@ -19,8 +19,15 @@ Json list_folder(const std::filesystem::path& workspace, const std::filesystem::
 
 /// GET /api/model?path=FILE: the model file's bodies, joints and points (what the page draws:
 /// shapes in body frames, joint origins in parent frames), its total mass and the plausibility
-/// warnings (model/plausibility.hpp). Throws InputError when the file does not load.
+/// warnings (model/plausibility.hpp), and "standing" (scene_json.hpp: standing_scene_json).
+/// Throws InputError when the file does not load.
 Json model_json(const std::filesystem::path& workspace, const std::filesystem::path& file);
+/// The same for the model `text` named `name` (workspace-relative) in messages and "path".
+Json model_text_json(const std::string& name, const std::string& text);
+
+/// Refusal(409) when `file` exists and not `overwrite` (a save never replaces a file unasked).
+void refuse_to_replace(const std::filesystem::path& workspace, const std::filesystem::path& file,
+                       bool overwrite);
 
 /// The scenario `text` (named `file`, whose folder resolves its paths) loaded with `overrides`,
 /// after its model and trajectory files (scenario_files: the keys and the overrides) are found
