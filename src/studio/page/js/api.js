@@ -1,11 +1,13 @@
 // The studio's JSON API (docs/studio.md) from the page: the token travels in the cookie that
 // GET /?token= set, so these are plain same-origin requests. Every refusal is thrown as an
-// ApiError carrying the server's own {"error": MESSAGE} text and the HTTP status.
+// ApiError carrying the server's own {"error": MESSAGE} text, the HTTP status and the whole
+// answer (body: e.g. the Robot tab's {"error", "field"}; null when it was no JSON).
 
 export class ApiError extends Error {
-  constructor(status, message) {
+  constructor(status, message, body = null) {
     super(message);
     this.status = status;
+    this.body = body;
   }
 }
 
@@ -21,7 +23,7 @@ async function request(method, url, body, contentType) {
   try { json = text ? JSON.parse(text) : null; } catch (e) { json = null; }
   if (!response.ok) {
     const message = json && typeof json.error === 'string' ? json.error : `HTTP ${response.status}`;
-    throw new ApiError(response.status, message);
+    throw new ApiError(response.status, message, json);
   }
   return json;
 }
