@@ -5,19 +5,15 @@
 // then resolves to the saved file).
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { check, launchBrowser, makeWorkspace, nonBackgroundShare, openStudio, parseArgs,
-  removeWorkspace, runChecks, screenshot, startStudio, unnamedControls } from './harness.mjs';
+import { check, nonBackgroundShare, parseArgs, runChecks, screenshot, unnamedControls,
+  withStudioPage } from './harness.mjs';
 
 const args = parseArgs();
 const draws = (page) => page.evaluate(() => Number(document.getElementById('robot-canvas').dataset.draws || 0));
 const totalKg = (page) => page.evaluate(() => Number(document.getElementById('robot-total-mass').dataset.kg));
 
 await runChecks('Browser.Robot', async () => {
-  const workspace = makeWorkspace(args, 'robot');
-  const studio = await startStudio(args, workspace, ['examples/scenarios/paper_walk.yaml']);
-  const browser = await launchBrowser(args);
-  try {
-    const page = await openStudio(browser, studio);
+  await withStudioPage(args, 'robot', ['examples/scenarios/paper_walk.yaml'], async (page, studio, workspace) => {
     await page.getByRole('tab', { name: 'Robot' }).click();
     await page.waitForFunction(() => Number(document.getElementById('robot-canvas')?.dataset.draws) >= 1,
       null, { timeout: 20000 });
@@ -71,11 +67,5 @@ await runChecks('Browser.Robot', async () => {
 
     const unnamed = await unnamedControls(page);
     check(unnamed.length === 0, `every control has a name ${unnamed.join(' ')}`);
-    check(page.problems.length === 0, `no script errors ${page.problems.join('; ')}`);
-  } finally {
-    await browser.close();
-    const code = await studio.stop();
-    check(code === 0, `Ctrl-C stops the studio with exit 0 (${code})`);
-    removeWorkspace(workspace);
-  }
+  });
 });
