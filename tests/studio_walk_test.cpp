@@ -142,6 +142,10 @@ TEST_F(StudioWalkTest, SavedScenarioRunsToTheStudiosSummary) {
                                            {"set", {{"servos.gains.kp", -1}}}}, 400);
   EXPECT_NE(bad["error"].get<std::string>().find("kp"), std::string::npos) << bad.dump();
   EXPECT_FALSE(fs::exists(workspace_ / "bad.yaml"));
+  EXPECT_FALSE(fs::exists(workspace_ / "bad.csv"));
+  // Over an existing file the refusal to replace it comes first, whatever else is wrong.
+  post_json("/api/save", {{"scenario", "scenarios/paper_walk.yaml"}, {"to", "mine/walk.yaml"},
+                          {"set", {{"servos.gains.kp", -1}}}}, 409);
 }
 
 // A planned gait lands in the workspace and runs; a bad parameter is the planner's message.

@@ -268,10 +268,7 @@ Json check_model_edits(const fs::path& workspace, const fs::path& file,
 Json save_edited_model(const fs::path& workspace, const fs::path& file,
                        const std::vector<ModelEdit>& edits, const fs::path& to, bool overwrite) {
   const std::string name = workspace_relative(workspace, file);
-  const std::string ext = to.extension().string();
-  if (ext != ".yaml" && ext != ".yml")
-    throw Refusal(400, fmt::format("{}: a model is saved as .yaml or .yml", workspace_relative(workspace, to)));
-  refuse_to_replace(workspace, to, overwrite);
+  check_yaml_save(workspace, to, overwrite, "a model");
   const std::string text = read_input_file(file, "the model file", "a YAML model file", kMaxYamlFileBytes);
   const EditedText edited = edit_text(text, name, edits);
   (void)checked_json(name, edited, edits);  // refused at its field before anything is written

@@ -128,34 +128,37 @@ Json plan_gait(const fs::path& workspace, const Scenario& scenario,
 
 Json save_scenario(const fs::path& workspace, const fs::path& from,
                    const std::vector<Override>& overrides, const fs::path& to, bool overwrite) {
-  const std::string name = workspace_relative(workspace, to);
-  const std::string ext = to.extension().string();
-  if (ext != ".yaml" && ext != ".yml")
-    throw Refusal(400, fmt::format("{}: a scenario is saved as .yaml or .yml", name));
+  check_yaml_save(workspace, to, overwrite, "a scenario");
   const Scenario base = load_confined_scenario(workspace, from, overrides);
+  const bool has_trajectory = !base.trajectory_path.empty();
   const fs::path csv = fs::path(to).replace_extension(".csv");
-  refuse_to_replace(workspace, to, overwrite);
-  if (!base.trajectory_path.empty()) refuse_to_replace(workspace, csv, overwrite);
+  if (has_trajectory) refuse_to_replace(workspace, csv, overwrite);
   // The model and the trajectory as the saved file's folder reaches them.
   std::vector<Override> all = overrides;
   const fs::path folder = fs::weakly_canonical(to.parent_path());
   all.push_back({"model", fs::relative(fs::weakly_canonical(base.model_path), folder).generic_string()});
-  if (!base.trajectory_path.empty()) all.push_back({"trajectory.file", csv.filename().string()});
   const std::string source =
       read_input_file(from, "the scenario file", "a YAML scenario file", kMaxYamlFileBytes);
-  std::string text = fmt::format("# Saved by bipedsim studio from {}", workspace_relative(workspace, from));
-  for (const Override& o : overrides) text += fmt::format(" --set '{}={}'", o.key, o.value);
-  text.append("\n").append(scenario_text_with_overrides(source, from.string(), all));
+  const auto saved_text = [&](const std::string& trajectory) {
+    std::vector<Override> with = all;
+    if (has_trajectory) with.push_back({"trajectory.file", trajectory});
+    std::string text = fmt::format("# Saved by bipedsim studio from {}", workspace_relative(workspace, from));
+    for (const Override& o : overrides) text += fmt::format(" --set '{}={}'", o.key, o.value);
+    return text.append("\n").append(scenario_text_with_overrides(source, from.string(), with));
+  };
+  // Checked as `bipedsim run` will read it, with the trajectory where it is now, before any file
+  // is written: a refusal leaves nothing behind.
+  (void)load_confined_scenario(workspace, saved_text(fs::weakly_canonical(base.trajectory_path).string()), to);
+  const std::string text = saved_text(csv.filename().string());
   std::error_code error;
   fs::create_directories(to.parent_path(), error);  // confined: inside the workspace
-  if (!base.trajectory_path.empty() && fs::weakly_canonical(base.trajectory_path) != fs::weakly_canonical(csv))
+  if (has_trajectory && fs::weakly_canonical(base.trajectory_path) != fs::weakly_canonical(csv))
     write_file_atomically(csv, read_input_file(base.trajectory_path, "the trajectory file",
                                                "a trajectory CSV file", kMaxCsvFileBytes));
-  (void)load_confined_scenario(workspace, text, to);  // what `bipedsim run` will read
   write_file_atomically(to, text);
   Json j;
-  j["scenario"] = name;
-  j["trajectory"] = base.trajectory_path.empty() ? Json(nullptr) : Json(workspace_relative(workspace, csv));
+  j["scenario"] = workspace_relative(workspace, to);
+  j["trajectory"] = has_trajectory ? Json(workspace_relative(workspace, csv)) : Json(nullptr);
   j["bytes"] = text.size();
   return j;
 }

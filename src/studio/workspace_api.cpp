@@ -172,6 +172,13 @@ void refuse_to_replace(const fs::path& workspace, const fs::path& file, bool ove
                                    workspace_relative(workspace, file)));
 }
 
+void check_yaml_save(const fs::path& workspace, const fs::path& to, bool overwrite, const char* what) {
+  const std::string ext = to.extension().string();
+  if (ext != ".yaml" && ext != ".yml")
+    throw Refusal(400, fmt::format("{}: {} is saved as .yaml or .yml", workspace_relative(workspace, to), what));
+  refuse_to_replace(workspace, to, overwrite);
+}
+
 Scenario load_confined_scenario(const fs::path& workspace, const std::string& text,
                                 const fs::path& file, const std::vector<Override>& overrides) {
   const ScenarioFiles files = scenario_files(text, file.string(), overrides);

@@ -29,6 +29,11 @@ Json model_text_json(const std::string& name, const std::string& text);
 void refuse_to_replace(const std::filesystem::path& workspace, const std::filesystem::path& file,
                        bool overwrite);
 
+/// What a save of a YAML file (`what`: "a model", "a scenario") checks before anything else:
+/// Refusal(400) unless `to` ends in .yaml or .yml, then refuse_to_replace.
+void check_yaml_save(const std::filesystem::path& workspace, const std::filesystem::path& to,
+                     bool overwrite, const char* what);
+
 /// The scenario `text` (named `file`, whose folder resolves its paths) loaded with `overrides`,
 /// after its model and trajectory files (scenario_files: the keys and the overrides) are found
 /// in the workspace: Refusal(403) before any of them is opened otherwise. InputError for a
