@@ -19,7 +19,7 @@
 
 namespace bipedsim::studio {
 
-inline constexpr int kRequestThreads = 8;
+inline constexpr int kRequestThreads = 16;
 
 struct StudioOptions {
   std::filesystem::path workspace = ".";  ///< the files it may read and write
