@@ -61,6 +61,7 @@ FixedStepIntegrator::FixedStepIntegrator(IntegratorKind kind, int nq, int nz)
       v2_(VecX::Zero(nq)), v3_(VecX::Zero(nq)), v4_(VecX::Zero(nq)),
       zd1_(VecX::Zero(nz)), zd2_(VecX::Zero(nz)), zd3_(VecX::Zero(nz)), zd4_(VecX::Zero(nz)),
       stage_(nq, nz),
+      kernels_(small_dense::kernels_for(nq)),
       lu_(kind == IntegratorKind::rosenbrock2 ? nq : 0) {
   if (kind != IntegratorKind::rosenbrock2) return;
   jacobian_ = StiffJacobian(nq, nz);
@@ -216,56 +217,6 @@ void FixedStepIntegrator::rates_at(System& system, const SimState& state) {
 // over their nonzeros only (SparseEntries), which are a few percent of their entries.
 namespace {
 
-// A = L Lᵀ in place: the lower triangle of `a` becomes L (the upper is neither read nor
-// changed); false when A is not positive definite. Written out for the integrator's small
-// matrices (9 x 9 on the paper's biped), where Eigen's dynamic-size routines spend more on their
-// set-up than on the ~n³/6 multiply-adds.
-bool cholesky_in_place(MatX& a) {
-  const Eigen::Index n = a.rows();
-  double* m = a.data();  // column-major: L(i, k) is m[k n + i]
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double d = m[j * n + j];
-    for (Eigen::Index k = 0; k < j; ++k) d -= m[k * n + j] * m[k * n + j];
-    if (!(d > 0.0)) return false;
-    d = std::sqrt(d);
-    m[j * n + j] = d;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double sum = m[j * n + i];
-      for (Eigen::Index k = 0; k < j; ++k) sum -= m[k * n + i] * m[k * n + j];
-      m[j * n + i] = sum / d;
-    }
-  }
-  return true;
-}
-
-// Solves L Lᵀ x = b in place (x holds b on entry), L from cholesky_in_place.
-void cholesky_solve(const MatX& l, VecX& x) {
-  const Eigen::Index n = l.rows();
-  const double* m = l.data();
-  for (Eigen::Index i = 0; i < n; ++i) {  // L y = b
-    double sum = x[i];
-    for (Eigen::Index k = 0; k < i; ++k) sum -= m[k * n + i] * x[k];
-    x[i] = sum / m[i * n + i];
-  }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ x = y
-    double sum = x[i];
-    for (Eigen::Index k = i + 1; k < n; ++k) sum -= m[i * n + k] * x[k];
-    x[i] = sum / m[i * n + i];
-  }
-}
-
-// y = A x for a dense column-major A, by columns (the small sizes of solve_stage).
-void multiply(const MatX& a, const VecX& x, VecX& y) {
-  const Eigen::Index rows = a.rows();
-  const double* m = a.data();
-  y.setZero();
-  for (Eigen::Index c = 0; c < a.cols(); ++c) {
-    const double xc = x[c];
-    if (xc == 0.0) continue;
-    for (Eigen::Index r = 0; r < rows; ++r) y[r] += m[c * rows + r] * xc;
-  }
-}
-
 // Symmetric to round-off: |m_ij - m_ji| <= 1e-13 max |m|.
 bool symmetric(const MatX& m) {
   const double tolerance = 1e-13 * m.cwiseAbs().maxCoeff();
@@ -311,7 +262,8 @@ void FixedStepIntegrator::factorise(double g) {
   use_cholesky_ = false;
   if (symmetric_) {
     cholesky_factor_ = reduced_;
-    use_cholesky_ = cholesky_in_place(cholesky_factor_);
+    use_cholesky_ =
+        kernels_.cholesky_in_place(cholesky_factor_.data(), static_cast<int>(nq));
   }
   if (!use_cholesky_) lu_.compute(reduced_);
 }
@@ -321,11 +273,11 @@ void FixedStepIntegrator::solve_stage(double g, const VecX& rq, const VecX& rv, 
   const Eigen::Index nq = rq.size();
   stacked_.head(nq) = rv;
   stacked_.tail(nq) = g * rq;
-  multiply(mass_and_load_, stacked_, rhs_);
+  kernels_.multiply(mass_and_load_.data(), 2, stacked_.data(), rhs_.data(), static_cast<int>(nq));
   integral_forces_.multiply_add(g, rz, rhs_);
   if (use_cholesky_) {
     kv = rhs_;
-    cholesky_solve(cholesky_factor_, kv);
+    kernels_.cholesky_solve(cholesky_factor_.data(), kv.data(), static_cast<int>(nq));
   } else {
     kv = lu_.solve(rhs_);
   }
@@ -373,12 +325,7 @@ double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, dou
     a2_ = half * (k1v_ + k2v_);
     zd2_ = half * (k1z_ + k2z_);
     solve_stage(g, v2_, a2_, zd2_, error_q_, error_v_, error_z_);
-    for (Eigen::Index i = 0; i < state.q.size(); ++i) {
-      const double eq = std::abs(error_q_[i]);
-      const double ev = std::abs(error_v_[i]);
-      error = std::max({error, eq / (control->atol + control->rtol * std::abs(state.q[i])),
-                        ev / (control->atol + control->rtol * std::abs(state.qd[i]))});
-    }
+    error = error_norm(*control, state);
   }
   state.q += (1.5 * dt) * k1q_ + (0.5 * dt) * k2q_;
   state.qd += (1.5 * dt) * k1v_ + (0.5 * dt) * k2v_;
@@ -387,6 +334,26 @@ double FixedStepIntegrator::step_rosenbrock(System& system, SimState& state, dou
   last_start_s_ = t;
   last_length_s_ = dt;
   return error;
+}
+
+double FixedStepIntegrator::error_norm(const ErrorControl& control, const SimState& start) const {
+  double error = 0.0;
+  for (Eigen::Index i = 0; i < start.q.size(); ++i) {
+    const double eq = std::abs(error_q_[i]);
+    const double ev = std::abs(error_v_[i]);
+    error = std::max({error, eq / (control.atol + control.rtol * std::abs(start.q[i])),
+                      ev / (control.atol + control.rtol * std::abs(start.qd[i]))});
+  }
+  return error;
+}
+
+double FixedStepIntegrator::refine_error(const ErrorControl& control, const SimState& start) {
+  const double g = kRos2Gamma * last_length_s_;
+  v2_ = error_q_;
+  a2_ = error_v_;
+  zd2_ = error_z_;
+  solve_stage(g, v2_, a2_, zd2_, error_q_, error_v_, error_z_);
+  return error_norm(control, start);
 }
 
 void FixedStepIntegrator::dense_state(const SimState& start, double t, SimState& out) const {

@@ -21,6 +21,7 @@
 #include <Eigen/LU>
 
 #include "sim/dense_output.hpp"
+#include "sim/small_dense.hpp"
 #include "sim/system.hpp"
 #include "sim/work.hpp"
 
@@ -91,6 +92,15 @@ class FixedStepIntegrator {
   bool last_step_was(double start_s, double h) const {
     return last_start_s_ == start_s && last_length_s_ == h;
   }
+  /// rosenbrock2, right after step_estimated from `start`: the error estimate filtered by W⁻¹
+  /// once more, and its norm as step_estimated's. The estimate's filter (Shampine's) leaves a
+  /// stiff component that is out of equilibrium at the step's start (after a discontinuity of
+  /// the right-hand side: a trajectory knot's rate jump, a touchdown) overestimated by about
+  /// 1 / |γ h λ|; the second filter removes that where the L-stable step itself is right, and
+  /// leaves the non-stiff components as they are. Hairer & Wanner, Solving ODEs II, IV.8
+  /// (RADAU5's estimate, taken at the first step and after a rejection), with W's linearisation
+  /// in place of the extra evaluation of f. No evaluation of the system, one solve.
+  double refine_error(const ErrorControl& control, const SimState& start);
   /// rosenbrock2, after step_estimated: the error estimate's coordinates part, the step's end
   /// less its embedded solution (the filtered estimate, as the error norm reads it).
   const VecX& error_q() const { return error_q_; }
@@ -112,6 +122,8 @@ class FixedStepIntegrator {
   double step_rosenbrock(System& system, SimState& state, double dt, const ErrorControl* control);
   /// Fills jacobian_ at `state`: the system's analytic one, else by differencing derivatives().
   void linearise(System& system, const SimState& state);
+  /// The max norm of the error estimate relative to atol + rtol |x| at the step's start.
+  double error_norm(const ErrorControl& control, const SimState& start) const;
   /// The stage-1 rates f(state) into a1_, zd1_, unless they are those of the last call's state.
   void rates_at(System& system, const SimState& state);
   /// The g-independent parts of the reduced matrix for the current jacobian_.
@@ -140,6 +152,7 @@ class FixedStepIntegrator {
   SparseEntries integral_forces_;  // Kz's nonzeros
   SparseEntries integral_rates_;   // [Zq | Zv]'s nonzeros: kz = rz + g [Zq | Zv] (kq, kv)
   bool symmetric_ = false;  // M, Kv and both of these are symmetric: Cholesky may apply
+  small_dense::Kernels kernels_;  // the reduced system's kernels, compiled for nq when common
   MatX cholesky_factor_;  // L of reduced_ = L Lᵀ (its lower triangle), when use_cholesky_
   Eigen::PartialPivLU<MatX> lu_;
   bool use_cholesky_ = false;  // the last factorisation: cholesky_factor_ (else lu_)
