@@ -25,14 +25,14 @@ file(RELATIVE_PATH bipedsim_examples_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_PREFIX}/${BIPEDSIM_INSTALL_EXAMPLESDIR})
 file(RELATIVE_PATH bipedsim_studio_page_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_FULL_DATADIR}/bipedsim/studio)
-target_compile_definitions(bipedsim PRIVATE
+target_compile_definitions(bipedsim_cli_settings INTERFACE
   BIPEDSIM_INSTALLED_EXAMPLES_FROM_BIN="${bipedsim_examples_from_bin}"
   BIPEDSIM_INSTALLED_STUDIO_PAGE_FROM_BIN="${bipedsim_studio_page_from_bin}")
 
 # Each layer's archive (libbipedsim_<layer>.a) and bipedsim::bipedsim, which links them all.
 install(TARGETS ${bipedsim_layer_targets} bipedsim_all EXPORT bipedsimTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS bipedsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS bipedsim bipedsim-full RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The library's headers are those of its layers (src/cli and src/python are not the library).
 foreach(layer ${bipedsim_layers})
   install(DIRECTORY src/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bipedsim/${layer}

@@ -68,14 +68,32 @@ set_target_properties(bipedsim_all PROPERTIES EXPORT_NAME bipedsim)
 target_link_libraries(bipedsim_all INTERFACE bipedsim_analysis bipedsim_report)
 add_library(bipedsim::bipedsim ALIAS bipedsim_all)
 
+# The command line, two programs (src/cli/forwarded_command.hpp): bipedsim-full runs every
+# command; bipedsim, what users type, links neither the studio's web server (cpp-httplib, TLS)
+# nor MuJoCo and hands the two commands that need them, `studio` and `import mjcf`, to
+# bipedsim-full beside it, so that the others start without loading those libraries. The other
+# sources of src/cli are compiled once for both.
+set(cli_full_only ${CMAKE_CURRENT_SOURCE_DIR}/cli/studio_command.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/mjcf_commands.cpp)
+set(cli_main ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(bipedsim ${cli_sources})
-target_link_libraries(bipedsim PRIVATE bipedsim_analysis bipedsim_report bipedsim_studio bipedsim_mjcf CLI11::CLI11)
-# At the build tree's top (build/bipedsim), where the README's commands and docs run it.
-set_target_properties(bipedsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_compile_definitions(bipedsim PRIVATE BIPEDSIM_VERSION="${PROJECT_VERSION}"
+list(REMOVE_ITEM cli_sources ${cli_full_only} ${cli_main})
+add_library(bipedsim_cli_settings INTERFACE)
+target_compile_definitions(bipedsim_cli_settings INTERFACE BIPEDSIM_VERSION="${PROJECT_VERSION}"
   BIPEDSIM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"  # the paper's model, the default of `gait`
   BIPEDSIM_STUDIO_PAGE_DIR="${PROJECT_BINARY_DIR}/share/bipedsim/studio")
+add_library(bipedsim_cli OBJECT ${cli_sources})
+target_link_libraries(bipedsim_cli PUBLIC bipedsim_analysis bipedsim_report CLI11::CLI11
+  bipedsim_cli_settings)
+add_executable(bipedsim-full ${cli_main} ${cli_full_only})
+target_compile_definitions(bipedsim-full PRIVATE BIPEDSIM_FULL_CLI=1)
+target_link_libraries(bipedsim-full PRIVATE bipedsim_cli bipedsim_studio bipedsim_mjcf)
+add_executable(bipedsim ${cli_main})
+target_link_libraries(bipedsim PRIVATE bipedsim_cli)
+add_dependencies(bipedsim bipedsim-full)
+# At the build tree's top (build/bipedsim), where the README's commands and docs run it.
+set_target_properties(bipedsim bipedsim-full PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The studio's page (docs/studio.md): src/studio/page and uPlot's files (node_modules, from
 # `npm ci` in scripts/install_deps.sh) copied whole into build/share/bipedsim/studio at every

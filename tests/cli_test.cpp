@@ -193,6 +193,36 @@ TEST(Cli, ParseErrorsExit2AndHelpExits0) {
   EXPECT_NE(version.out.find("bipedsim"), std::string::npos);
 }
 
+TEST(Cli, TheStudioAndTheMjcfImportAreHandedToBipedsimFull) {
+  // bipedsim links neither cpp-httplib nor MuJoCo (forwarded_command.hpp): their commands run in
+  // bipedsim-full, with every word after the command, --help too, and its exit code.
+  const Outcome help = run("fwd_help", "--help");
+  EXPECT_NE(help.out.find("studio"), std::string::npos) << help.out;
+  const Outcome studio = run("fwd_studio_help", "studio --help");
+  EXPECT_EQ(studio.exit_code, 0) << studio.err;
+  for (const char* option : {"--workspace", "--port", "--client-timeout"})
+    EXPECT_NE(studio.out.find(option), std::string::npos) << studio.out;
+  const Outcome mjcf = run("fwd_mjcf_bad", "import mjcf '" + (temp_dir("fwd") / "none.xml").string() + "'");
+  EXPECT_EQ(mjcf.exit_code, 2) << mjcf.err;
+  EXPECT_NE(mjcf.err.find("none.xml"), std::string::npos) << mjcf.err;
+  const Outcome typo = run("fwd_studio_typo", "studio --prot 1");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("--port"), std::string::npos) << typo.err;
+  // Alone in a folder, without its sibling: exit 4 (a program it needs is missing), named.
+  const fs::path alone = temp_dir("fwd_alone");
+  fs::copy_file(BIPEDSIM_EXECUTABLE, alone / "bipedsim");
+  const std::string command = "'" + (alone / "bipedsim").string() + "' studio --help >'" +
+                              (alone / "stdout").string() + "' 2>'" + (alone / "stderr").string() + "'";
+  const Outcome missing = bipedsim::cli_test::outcome(std::system(command.c_str()), alone);
+  EXPECT_EQ(missing.exit_code, 4);
+  EXPECT_NE(missing.err.find("bipedsim-full"), std::string::npos) << missing.err;
+  const Outcome version = bipedsim::cli_test::outcome(
+      std::system(("'" + (alone / "bipedsim").string() + "' --version >'" + (alone / "stdout").string() +
+                   "' 2>'" + (alone / "stderr").string() + "'").c_str()),
+      alone);
+  EXPECT_EQ(version.exit_code, 0) << "the other commands need no sibling";
+}
+
 TEST(Cli, RunWritesLogAndSummary) {
   const fs::path out = temp_dir("run");
   const std::string file =

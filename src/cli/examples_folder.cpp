@@ -18,17 +18,12 @@
 #endif
 
 namespace bipedsim {
-namespace {
 
-// The folder of the running executable (Linux: /proc/self/exe), empty when unknown. Why not
-// argv[0]: a program found on PATH has no folder in argv[0].
 std::filesystem::path executable_folder() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::filesystem::path() : exe.parent_path();
 }
-
-}  // namespace
 
 std::filesystem::path examples_file(const std::filesystem::path& relative) {
   const std::filesystem::path here = std::filesystem::path("examples") / relative;

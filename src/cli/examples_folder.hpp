@@ -6,6 +6,10 @@
 
 namespace bipedsim {
 
+/// The folder of the running executable (Linux: /proc/self/exe), empty when unknown. Why not
+/// argv[0]: a program found on PATH has no folder in argv[0].
+std::filesystem::path executable_folder();
+
 /// The examples file `relative` (e.g. "models/paper_biped.yaml"), the first that exists of:
 /// examples/<relative> under the working folder (a checkout), the installed copy beside the
 /// executable, the source tree bipedsim was built from. When none exists, the last of them, so

@@ -21,8 +21,10 @@
 #include <fmt/format.h>
 
 #include "cli/command_line_help.hpp"
+#include "cli/forwarded_command.hpp"
 #include "cli/gait_commands.hpp"
 #include "cli/interrupt.hpp"
+#include "cli/mjcf_commands.hpp"
 #include "cli/model_warnings.hpp"
 #include "cli/optimize_commands.hpp"
 #include "cli/passive_commands.hpp"
@@ -46,6 +48,11 @@
 
 #ifndef BIPEDSIM_VERSION
 #define BIPEDSIM_VERSION "0.1.0"
+#endif
+// 1 in bipedsim-full, which runs every command itself; 0 in bipedsim, which hands the studio
+// and the MJCF import to it (cli/forwarded_command.hpp).
+#ifndef BIPEDSIM_FULL_CLI
+#define BIPEDSIM_FULL_CLI 0
 #endif
 
 namespace bipedsim {
@@ -429,7 +436,14 @@ int main_impl(int argc, char** argv) {
   register_passive_command(app, set_action);         // passive
   register_sweep_command(app, set_action);           // sweep
   register_optimize_command(app, set_action);        // optimize
-  register_studio_command(app, set_action);          // studio
+#if BIPEDSIM_FULL_CLI
+  register_import_mjcf_command(*app.get_subcommand("import"), set_action);  // import mjcf
+  register_studio_command(app, set_action);                                 // studio
+#else
+  register_forwarded_command(*app.get_subcommand("import"), "mjcf", kImportMjcfDescription, argv,
+                             set_action);
+  register_forwarded_command(app, "studio", kStudioCommandDescription, argv, set_action);
+#endif
 
   try {
     app.parse(argc, argv);

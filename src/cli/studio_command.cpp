@@ -91,8 +91,7 @@ int cmd_studio(const StudioArgs& a) {
 
 void register_studio_command(CLI::App& app, std::function<void(std::function<int()>)> set_action) {
   auto a = std::make_shared<StudioArgs>();
-  auto* sub = app.add_subcommand(
-      "studio", "Tune, edit and run in the browser: a local web server and its JSON API");
+  auto* sub = app.add_subcommand("studio", kStudioCommandDescription);
   sub->footer(
       "Prints one line, studio: http://127.0.0.1:PORT/?token=TOKEN, and serves until Ctrl-C\n"
       "(runs in flight are cancelled, their files kept whole; exit 0). Every request needs the\n"

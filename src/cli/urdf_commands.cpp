@@ -13,16 +13,9 @@
 #include "model/model_writer.hpp"
 #include "model/urdf.hpp"
 #include "io/csv.hpp"
-#include "mjcf/mjcf_import.hpp"
 
 namespace bipedsim {
 namespace {
-
-struct UrdfArgs {
-  std::string input;
-  std::string output;  // empty or "-": standard output
-  bool fixed_base = false;
-};
 
 // Text to the output file, or to standard output.
 void emit(const std::string& output, const std::string& text) {
@@ -34,9 +27,9 @@ void emit(const std::string& output, const std::string& text) {
   }
 }
 
-// The model file, then the import's summary: what it mapped and what it left out (on standard
-// error when the model goes to standard output, so that the YAML stays clean).
-int write_import(const UrdfArgs& args, const Model& model, const std::string& format,
+}  // namespace
+
+int write_import(const ImportArgs& args, const Model& model, const std::string& format,
                  const std::vector<std::string>& mapped, const std::vector<std::string>& left_out) {
   emit(args.output, model_to_yaml(model.spec(), "Imported by `bipedsim import " + format + "` from " + args.input +
                                                     " (docs/" + format + ".md).\nThe format: docs/model_format.md."));
@@ -54,17 +47,14 @@ int write_import(const UrdfArgs& args, const Model& model, const std::string& fo
   return 0;
 }
 
-int cmd_import_urdf(const UrdfArgs& args) {
+namespace {
+
+int cmd_import_urdf(const ImportArgs& args) {
   const UrdfImport imported = import_urdf(args.input, UrdfImportOptions{args.fixed_base});
   return write_import(args, imported.model, "urdf", imported.mapped, imported.warnings);
 }
 
-int cmd_import_mjcf(const UrdfArgs& args) {
-  const MjcfImport imported = import_mjcf(args.input);
-  return write_import(args, imported.model, "mjcf", imported.mapped, imported.left_out);
-}
-
-int cmd_export_urdf(const UrdfArgs& args) {
+int cmd_export_urdf(const ImportArgs& args) {
   emit(args.output, export_urdf(load_model(args.input)));
   return 0;
 }
@@ -73,7 +63,7 @@ int cmd_export_urdf(const UrdfArgs& args) {
 
 void register_urdf_commands(CLI::App& app, CLI::App& export_command,
                             std::function<void(std::function<int()>)> set_action) {
-  auto args = std::make_shared<UrdfArgs>();
+  auto args = std::make_shared<ImportArgs>();
   auto* import = app.add_subcommand("import", "Read a model from another format");
   import->require_subcommand(1);
   auto* urdf = import->add_subcommand(
@@ -86,13 +76,6 @@ void register_urdf_commands(CLI::App& app, CLI::App& export_command,
                  "Weld the root link to the world at the origin (default: it floats in the plane; a root "
                  "link named 'world' is always the fixed world)");
   urdf->callback([args, set_action] { set_action([args] { return cmd_import_urdf(*args); }); });
-  auto* mjcf = import->add_subcommand(
-      "mjcf", "Read a MuJoCo MJCF model (through MuJoCo's own parser) whose joints move in the x-z plane as a "
-              "bipedsim model file (docs/mjcf.md)");
-  mjcf->add_option("file", args->input, "MJCF file")->required()->type_name("FILE");
-  mjcf->add_option("-o,--output", args->output, "Model file to write (YAML; default: standard output)")
-      ->type_name("FILE");
-  mjcf->callback([args, set_action] { set_action([args] { return cmd_import_mjcf(*args); }); });
 
   auto* out = export_command.add_subcommand("urdf", "Write the model as URDF (XML; docs/urdf.md)");
   out->add_option("model", args->input, "Model file (YAML)")->required()->type_name("FILE");
