@@ -11,4 +11,7 @@ foreach(bench_source ${BENCH_SOURCES})
   target_link_libraries(${bench_name} PRIVATE bipedsim_all mujoco::mujoco benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE BIPEDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# walk_bench also times `bipedsim run` as typed: the program itself.
+target_compile_definitions(walk_bench PRIVATE BIPEDSIM_EXECUTABLE="$<TARGET_FILE:bipedsim>")
+add_dependencies(walk_bench bipedsim)
 target_link_libraries(studio_bench PRIVATE bipedsim_studio)  # the studio's server, in-process

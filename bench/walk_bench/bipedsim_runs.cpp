@@ -67,6 +67,20 @@ Timing time_command(const std::string& path, const std::vector<Override>& overri
   });
 }
 
+/// `bipedsim run FILE --no-report --set ...` as typed: the bipedsim program (the build tree's,
+/// BIPEDSIM_EXECUTABLE), its start and loading included.
+Timing time_typed(const std::string& path, const std::vector<Override>& overrides) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "bipedsim_walk_bench_typed";
+  std::vector<std::string> argv = {BIPEDSIM_EXECUTABLE, "run", path, "--no-report", "--force",
+                                   "-o", out.string()};
+  for (const Override& o : overrides) {
+    argv.push_back("--set");
+    argv.push_back(o.key + "=" + o.value);
+  }
+  return time_process(argv);
+}
+
 /// Runs a scenario once through the runner (no files) for its walk figures, then `repeats`
 /// times through simulate() alone, timed, keeping q at every output sample, and `repeats` times
 /// as the whole command (time_command).
@@ -109,8 +123,10 @@ Row run_bipedsim(const std::string& path, const std::vector<Override>& overrides
     row.best.keep_best(time_call([&] { result = simulate(system, state, scenario.options, sink); }));
     if (!result.completed) break;  // a failed run is not timed again
   }
-  for (int r = 0; r < repeats && row.completed; ++r)
+  for (int r = 0; r < repeats && row.completed; ++r) {
     row.command.keep_best(time_command(path, overrides));
+    row.typed.keep_best(time_typed(path, overrides));
+  }
   return row;
 }
 

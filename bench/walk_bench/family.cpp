@@ -84,17 +84,19 @@ std::string format_dt_wall(const Row* r) {
 
 void print_family_table(const std::vector<FamilyRow>& rows) {
   const auto format = fmt::runtime(
-      "{:<30} {:>6} {:>9} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7} {:>9} {:>5} {:>16} {:>16} {:>8} "
-      "{:>7}  {}\n");
+      "{:<30} {:>6} {:>8} {:>9} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7} {:>9} {:>5} {:>16} {:>16} "
+      "{:>8} {:>7} {:>8}  {}\n");
   fmt::print("\n");
-  fmt::print(format, "gait (the default vs cvode)", "sim s", "command s", "wall s", "RTF",
-             "cmd RTF", "joint err", "dist mm", "torq %", "events", "steps", "MuJoCo Euler dt s",
-             "MuJoCo RK4 dt s", "MuJoCo s", "MJ/cmd", "status");
+  fmt::print(format, "gait (the default vs cvode)", "sim s", "typed s", "command s", "wall s",
+             "RTF", "cmd RTF", "joint err", "dist mm", "torq %", "events", "steps",
+             "MuJoCo Euler dt s", "MuJoCo RK4 dt s", "MuJoCo s", "MJ/cmd", "MJ/typed", "status");
   for (const FamilyRow& r : rows) {
     const Row* mj = r.mujoco_best();
     const double ratio = mj ? mj->best.wall_s / r.ours.command.wall_s : kNaN;
+    const double typed_ratio = mj ? mj->best.wall_s / r.ours.typed.wall_s : kNaN;
     fmt::print(format, r.name, fmt::format("{:.2f}", r.duration_s),
-               format_seconds(r.ours.command.wall_s), format_seconds(r.ours.best.wall_s),
+               format_seconds(r.ours.typed.wall_s), format_seconds(r.ours.command.wall_s),
+               format_seconds(r.ours.best.wall_s),
                fmt::format("{:.0f}", r.duration_s / r.ours.best.wall_s),
                fmt::format("{:.0f}", r.duration_s / r.ours.command.wall_s),
                format_error(r.ours.errors.joint_max_rad),
@@ -104,16 +106,20 @@ void print_family_table(const std::vector<FamilyRow>& rows) {
                fmt::format("{}/{}", r.ours.steps, r.reference.steps), format_dt_wall(r.euler),
                format_dt_wall(r.rk4), mj ? format_seconds(mj->best.wall_s) : "-",
                std::isfinite(ratio) ? fmt::format("{:.1f}", ratio) : "-",
+               std::isfinite(typed_ratio) ? fmt::format("{:.1f}", typed_ratio) : "-",
                r.meets_targets() ? "ok" : "misses a target (1e-3 rad, 3 mm, 3 %)");
   }
   std::printf(
-      "  sim s = simulated; command s = the whole command (load, run, log.csv, summary.json) and "
+      "  sim s = simulated; typed s = `bipedsim run GAIT --no-report` as typed (the program "
+      "from its start to its exit); command s = the same in this process (load, run, log.csv, "
+      "summary.json) and "
       "wall s = simulate() alone, the default integrator, best of the repeats; RTF = sim s / wall "
       "s, cmd RTF = sim s / command s; joint err = max |q - q_ref| over the 1 kHz samples and "
       "the actuated joints; dist mm = |distance - reference's|; torq %% = the largest difference "
       "of the first step's 5 ms torques (stance ankle peak, swing hip min and max); events = "
       "located contact events, ours/reference's; MuJoCo's dt and wall at its largest stable dt; "
-      "MJ/cmd = the faster MuJoCo's wall / our whole command\n");
+      "MJ/cmd, MJ/typed = the faster MuJoCo's wall / our whole command, in this process and "
+      "typed\n");
   std::fflush(stdout);
 }
 
@@ -133,6 +139,8 @@ Json family_row_json(const FamilyRow& r) {
   o["mujoco"] = mujoco;
   const Row* mj = r.mujoco_best();
   o["mujoco_largest_stable"] = mj ? Json(describe(*mj)) : Json(nullptr);
+  o["mujoco_wall_over_our_typed_command"] =
+      mj ? number(mj->best.wall_s / r.ours.typed.wall_s) : Json(nullptr);
   o["mujoco_wall_over_our_command"] = mj ? number(mj->best.wall_s / r.ours.command.wall_s)
                                          : Json(nullptr);
   o["mujoco_wall_over_our_simulation"] = mj ? number(mj->best.wall_s / r.ours.best.wall_s)

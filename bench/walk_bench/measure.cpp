@@ -7,6 +7,11 @@
 #include <fstream>
 #include <time.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
 #include <fmt/format.h>
 
 #include "core/input_error.hpp"
@@ -28,6 +33,31 @@ Timing time_call(const std::function<void()>& call) {
   Timing t;
   t.cpu_s = thread_cpu_s() - cpu0;
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return t;
+}
+
+Timing time_process(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
+  const auto wall0 = std::chrono::steady_clock::now();
+  pid_t pid = -1;
+  const int spawned = posix_spawn(&pid, args[0], &quiet, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&quiet);
+  if (spawned != 0) throw InputError(fmt::format("cannot start {}", argv[0]));
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  Timing t;
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  t.cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(fmt::format("{} {} failed (status {})", argv[0], argv[1], status));
   return t;
 }
 
@@ -155,6 +185,9 @@ Json row_json(const Row& r, double duration_s) {
   o["realtime_factor"] = number(duration_s / r.best.wall_s);
   o["command_wall_s"] = number(r.command.wall_s);  // load, run, log.csv and summary.json
   o["command_realtime_factor"] = number(duration_s / r.command.wall_s);
+  o["typed_wall_s"] = number(r.typed.wall_s);  // the bipedsim program, start to exit
+  o["typed_cpu_s"] = number(r.typed.cpu_s);
+  o["typed_realtime_factor"] = number(duration_s / r.typed.wall_s);
   o["joint_error_max_rad"] = number(r.errors.joint_max_rad);
   o["joint_error_drop_stand_max_rad"] = number(r.errors.joint_stand_max_rad);
   o["pitch_error_max_rad"] = number(r.errors.pitch_max_rad);

@@ -34,6 +34,11 @@ struct Timing {
 /// Wall and thread CPU time of one call.
 Timing time_call(const std::function<void()>& call);
 
+/// Wall time of a program run as a shell would start it (posix_spawn, no shell), from the spawn
+/// to its exit, and its CPU time (user + system, from wait4); its output discarded. Throws
+/// InputError when it cannot be started or exits non-zero.
+Timing time_process(const std::vector<std::string>& argv);
+
 /// The coordinates q at every output sample (time = start + k interval), in our q order.
 struct AngleSamples {
   double start_s = 0.0;
@@ -98,6 +103,7 @@ struct Row {
   bool stable = false;     ///< completed, did not fall, walked the reference's steps
   Timing best;             ///< simulate() alone, over the timed runs; infinite when not timed
   Timing command;          ///< the whole of `bipedsim run --no-report`: load, run, log.csv, summary
+  Timing typed;            ///< the same typed: the bipedsim process from its start to its exit
   AngleErrors errors;
   long long integrator_steps = 0;
   long long contact_events = 0;  ///< located guard events (bipedsim's runs)
