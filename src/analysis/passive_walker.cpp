@@ -126,7 +126,7 @@ constexpr double kSettledRateFraction = 1e-4;
 
 // Both stride systems end their stride the same way: at the section they set `done`, after
 // which nothing moves (the run loop has no terminal events; the stride's record is taken by the
-// event sink at the section itself and the rest of the run costs next to nothing).
+// event sink at the section itself, which asks the run to stop at its next output sample).
 
 /// Leg A's foot pinned to the slope (the base's x and z held), leg B swinging; the guards are foot
 /// B's height above the slope (the heel strike, once armed) and foot B's distance ahead of foot A
@@ -350,6 +350,20 @@ double total_energy(const Model& model, DynamicsData& data, const SimState& s) {
 
 }  // namespace
 
+SimOptions stance_integrator(const PassiveWalkOptions& options, const WalkerLegs& legs) {
+  if (options.integrator) return *options.integrator;
+  SimOptions sim;
+  sim.dt_s = options.step_time_units * legs.time_unit_s;
+  if (options.heel_strike == HeelStrike::rigid) {
+    sim.integrator = IntegratorKind::rk4;
+  } else {
+    sim.integrator = IntegratorKind::cvode;
+    sim.cvode.rtol = options.compliant.rtol;
+    sim.cvode.atol = options.compliant.atol;
+  }
+  return sim;
+}
+
 Stride simulate_stride(const Model& model, const WalkerLegs& legs, const SectionState& start,
                        const PassiveWalkOptions& options, double sample_interval_s) {
   const GroundPlane plane = GroundPlane::inclined(options.slope_rad);
@@ -358,16 +372,20 @@ Stride simulate_stride(const Model& model, const WalkerLegs& legs, const Section
   section_to_state(model, legs, options.slope_rad, start, q, qd);
   DynamicsData data(model);
 
-  SimOptions sim;
+  SimOptions sim = stance_integrator(options, legs);
   sim.duration_s = options.max_stride_time_units * legs.time_unit_s;
-  sim.dt_s = options.step_time_units * legs.time_unit_s;
-  sim.output_rate_hz = sample_interval_s > 0 ? 1.0 / sample_interval_s : 1.0 / (100 * sim.dt_s);
+  // Without samples asked for: one every 10 steps (the rigid energy drift is taken there, and
+  // the run stops at the first after the section).
+  sim.output_rate_hz = sample_interval_s > 0 ? 1.0 / sample_interval_s : 1.0 / (10 * sim.dt_s);
   bool struck = false;
   SimState section;
+  // The run stops at the first output sample after the section: nothing moves after it.
+  bool stop = false;
+  const StopRequest stop_request(nullptr, &stop);
   auto on_event = [&](int done_flag) {
     return [&, done_flag](const GuardEvent& e, const SimState& s) {
       if (!struck && s.mode[done_flag]) {
-        struck = true;
+        struck = stop = true;
         section = s;
         stride.step_period_s = e.time_s;
       }
@@ -390,23 +408,23 @@ Stride simulate_stride(const Model& model, const WalkerLegs& legs, const Section
   double energy_before = 0.0, jump_energy = 0.0;
   if (options.heel_strike == HeelStrike::rigid) {
     RigidStanceSystem system(model, legs, plane);
-    sim.integrator = IntegratorKind::rk4;
     SimState s(model.nq(), 0, system.nmode());
     s.q = q;
     s.qd = qd;
     energy0 = total_energy(model, data, s);
-    result = simulate(system, s, sim, on_sample(true), on_event(RigidStanceSystem::kDone));
+    result = simulate(system, s, sim, on_sample(true), on_event(RigidStanceSystem::kDone),
+                      stop_request);
     energy_before = system.energy_before_J;
     jump_energy = system.impact_jump_energy_J;
   } else {
     CompliantWalkerSystem system(model, legs,
                                  compliant_settings(model, legs, options.compliant, plane));
-    sim.integrator = IntegratorKind::cvode;
-    sim.cvode.rtol = options.compliant.rtol;
-    sim.cvode.atol = options.compliant.atol;
     SimState s = system.initial_state(q, qd);
-    result = simulate(system, s, sim, on_sample(false), on_event(system.done_flag()));
+    result = simulate(system, s, sim, on_sample(false), on_event(system.done_flag()),
+                      stop_request);
   }
+  stride.integrator = describe_integrator(sim);
+  stride.integrator_steps = result.steps;
   if (!struck) {
     stride.failure = result.diverged ? "the stride diverged: " + result.message
                                      : fmt::format("no heel strike within {:.4g} s (the walker "

@@ -28,6 +28,7 @@
 
 #include "contact/ground_contact.hpp"
 #include "model/model.hpp"
+#include "sim/simulate.hpp"
 
 namespace bipedsim {
 
@@ -75,7 +76,7 @@ struct CompliantGround {
   /// Coulomb limit |F_t| <= μ F_n: without it the friction PID would hold the trailing foot
   /// along the slope until it has risen out of its sink, which the rigid impact does not do.
   double friction_mu = 1.0;
-  double rtol = 1e-10, atol = 1e-12;  ///< CVODE's tolerances for the stiff contact phases
+  double rtol = 1e-10, atol = 1e-12;  ///< the default stance integrator's (CVODE) tolerances
 };
 
 /// How to find strides and limit cycles.
@@ -83,12 +84,23 @@ struct PassiveWalkOptions {
   double slope_rad = 0.009;
   HeelStrike heel_strike = HeelStrike::rigid;
   CompliantGround compliant;
-  double step_time_units = 2e-3;      ///< the rigid stance phase's RK4 step, in sqrt(l/g)
+  /// The rigid stance phase's default RK4 step, in sqrt(l/g): its fixed point agrees with CVODE's
+  /// at rtol 1e-10 as well as 2e-3's did (docs/passive_walking.md, "The stance integrator").
+  double step_time_units = 1e-2;
+  /// The stance phase's integrator: its kind, dt_s (s of the model's time; CVODE: the output
+  /// grid only), CVODE's tolerances and rosenbrock2's error control (SimOptions' integrator
+  /// fields; the stride sets the duration and the output rate). nullopt: the heel strike's own,
+  /// as stance_integrator says.
+  std::optional<SimOptions> integrator;
   double max_stride_time_units = 12;  ///< no heel strike by then: the walker fell or stopped
   double newton_tolerance = 1e-10;    ///< on max |F(x) − x| (the map is computed to ~1e-11)
   int newton_max_iterations = 30;
   double jacobian_step = 1e-5;        ///< central finite differences of the stride map
 };
+
+/// The stance phase's integrator of `options`: options.integrator, or the heel strike's default:
+/// rigid, RK4 at step_time_units; compliant, CVODE at compliant.rtol and atol.
+SimOptions stance_integrator(const PassiveWalkOptions& options, const WalkerLegs& legs);
 
 /// One sample of a stride, for the phase-plane plot: the stance leg's (θ, θ̇) and the swing leg's.
 struct StrideSample {
@@ -109,6 +121,8 @@ struct Stride {
   double impact_jump_energy_J = 0.0;
   double trailing_foot_normal_rate = 0.0;     ///< of foot A just after the strike (> 0: leaves)
   std::vector<StrideSample> samples;          ///< filled when asked for (sample_interval_s > 0)
+  std::string integrator;                     ///< describe_integrator of the stance integrator
+  long long integrator_steps = 0;             ///< its steps (CVODE: internal steps)
 };
 
 /// Simulates one stride with the project's engine (System + simulate()). `sample_interval_s` > 0

@@ -19,6 +19,7 @@
 #include "io/csv.hpp"
 #include "io/gnuplot.hpp"
 #include "io/json.hpp"
+#include "scenario/scenario.hpp"
 
 namespace bipedsim {
 namespace {
@@ -30,6 +31,7 @@ struct PassiveArgs {
   std::string model;
   double slope_rad = 0.009;
   std::string heel_strike = "rigid";
+  std::string integrator;  ///< the stance integrator as a scenario's integrator section; "": default
   PassiveWalkOptions options;
   std::string guess;
   std::string continuation;
@@ -140,6 +142,12 @@ int run_passive(const PassiveArgs& a) {
   o.slope_rad = a.slope_rad;
   o.heel_strike = parse_heel_strike(a.heel_strike);
   check_slope(o.slope_rad, "--slope");
+  if (!a.integrator.empty()) {
+    SimOptions base = stance_integrator(o, legs);
+    base.duration_s = o.max_stride_time_units * legs.time_unit_s;
+    o.integrator = read_integrator_text(a.integrator, "--integrator", base);
+  }
+  const std::string integrator = describe_integrator(stance_integrator(o, legs));
 
   SectionState guess;
   if (!a.guess.empty()) {
@@ -170,6 +178,7 @@ int run_passive(const PassiveArgs& a) {
       Json j;
       j["model"] = model.name();
       j["heel_strike"] = to_string(o.heel_strike);
+      j["integrator"] = integrator;
       Json points = Json::array();
       for (const auto& p : c.points) points.push_back(cycle_json(p.cycle, p.slope_rad));
       j["points"] = points;
@@ -177,8 +186,8 @@ int run_passive(const PassiveArgs& a) {
       j["how"] = c.how;
       fmt::print("{}\n", j.dump(2));
     } else {
-      fmt::print("{} on slopes {} .. {} rad, {} heel strike\n", model.name(), v[0], v[1],
-                 to_string(o.heel_strike));
+      fmt::print("{} on slopes {} .. {} rad, {} heel strike, stance by {}\n", model.name(), v[0],
+                 v[1], to_string(o.heel_strike), integrator);
       fmt::print("{:>10} {:>10} {:>12} {:>12} {:>12} {:>7}\n", "slope_rad", "theta_rad",
                  "max|lambda|", "period", "length", "stable");
       for (const auto& p : c.points) {
@@ -209,12 +218,13 @@ int run_passive(const PassiveArgs& a) {
     Json j;
     j["model"] = model.name();
     j["heel_strike"] = to_string(o.heel_strike);
+    j["integrator"] = integrator;
     const Json fields = cycle_json(cycle, o.slope_rad);
     for (auto it = fields.begin(); it != fields.end(); ++it) j[it.key()] = it.value();
     fmt::print("{}\n", j.dump(2));
   } else {
-    fmt::print("{} on slope {} rad, {} heel strike\n", model.name(), o.slope_rad,
-               to_string(o.heel_strike));
+    fmt::print("{} on slope {} rad, {} heel strike, stance by {}\n", model.name(), o.slope_rad,
+               to_string(o.heel_strike), integrator);
     print_cycle(cycle);
   }
   if (cycle.converged && !a.plot.empty()) {
@@ -244,6 +254,13 @@ void register_passive_command(CLI::App& app, std::function<void(std::function<in
                   "rigid (plastic impact, angular momentum about the new stance foot kept) or\n"
                   "compliant (the project's ground on the slope)")
       ->capture_default_str();
+  sub->add_option("--integrator", args->integrator,
+                  "The stance phase's integrator, as a scenario's integrator section (YAML; a\n"
+                  "bare name is its type): '{type: rk4, dt_s: 2e-3}', '{type: cvode, rtol: 1e-10,\n"
+                  "atol: 1e-12}', '{type: rosenbrock2, dt_s: 0.01, rtol: 1e-6, atol: 1e-9}';\n"
+                  "dt_s in the model's seconds. Default: rigid, rk4 at 2e-3 sqrt(l/g); compliant,\n"
+                  "cvode rtol 1e-10, atol 1e-12")
+      ->type_name("YAML");
   sub->add_option("--stiffness", args->options.compliant.stiffness_mg_per_l,
                   "Compliant ground stiffness, in units of m g / l")
       ->capture_default_str();

@@ -134,6 +134,24 @@ Scenario load_scenario_from_string(const std::string& yaml_text, const std::stri
   return parse(yaml_text, file_name, overrides);
 }
 
+SimOptions read_integrator_text(const std::string& yaml_text, const std::string& source,
+                                const SimOptions& base) {
+  YAML::Node section = tree_with_overrides(yaml_text, source, {});
+  if (section.IsScalar()) {
+    const std::string type = section.Scalar();
+    section = YAML::Node(YAML::NodeType::Map);
+    section["type"] = type;
+  }
+  YAML::Node root(YAML::NodeType::Map);
+  root["integrator"] = section;
+  const std::vector<Override> no_overrides;  // the Reader keeps a reference
+  const Reader reader(source, no_overrides);
+  Scenario s;
+  s.options = base;
+  read_integrator(s, reader.entries(root, "", &format_spec()), root, reader);
+  return s.options;
+}
+
 ScenarioFiles scenario_files(const std::string& yaml_text, const std::string& file_name,
                              const std::vector<Override>& overrides) {
   const YAML::Node root = tree_with_overrides(yaml_text, file_name, overrides);

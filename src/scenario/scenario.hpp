@@ -113,6 +113,14 @@ Scenario load_scenario(const std::filesystem::path& path,
 Scenario load_scenario_from_string(const std::string& yaml_text, const std::string& file_name,
                                    const std::vector<Override>& overrides = {});
 
+/// An integrator written as a scenario's `integrator` section ("{type: rk4, dt_s: 2e-3}"; a bare
+/// name is its type), read by the scenario's own rules (the kind, dt_s, the cvode and rosenbrock2
+/// tolerances) into `base`'s integrator fields; base.duration_s checks the step plan. Why: a
+/// command that runs no scenario (passive) takes its integrator in the same words. Throws
+/// InputError located at `source` (the flag that gave the text).
+SimOptions read_integrator_text(const std::string& yaml_text, const std::string& source,
+                                const SimOptions& base);
+
 /// The files a scenario's text names, resolved as load_scenario resolves them: `model:` and
 /// `trajectory.file` after the overrides, against the folder of `file_name`; empty where the key
 /// is absent or not a text. Opens no file. Why: a caller that confines what may be read (the
