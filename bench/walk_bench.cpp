@@ -39,6 +39,7 @@
 #include "walk_bench/family.hpp"
 #include "walk_bench/measure.hpp"
 #include "walk_bench/mujoco_walk.hpp"
+#include "walk_bench/passive_family.hpp"
 
 namespace bipedsim::walk_bench {
 namespace {
@@ -73,6 +74,9 @@ void print_usage() {
   for (const WalkCase& c : family_cases(std::filesystem::temp_directory_path() /
                                         "bipedsim_walk_bench_family"))
     gaits += "\n                             " + c.name;
+  for (const std::string& name : passive_case_names())
+    gaits += "\n                             " + name;
+  gaits += "\n                             passive (all the passive walkers, no gaits)";
   std::printf(
       "usage: walk_bench [options]\n"
       "By default it prints two parts, about 15 minutes on a 2-core machine with --repeats 3: the\n"
@@ -352,6 +356,13 @@ int run_bench(int argc, char** argv) {
     family.dir = std::filesystem::temp_directory_path() / "bipedsim_walk_bench_family";
     std::printf("\nthe family of gaits (planned into %s)\n", family.dir.string().c_str());
     out["family"] = run_family(family);
+    PassiveFamilyOptions passive;
+    passive.repeats = options.repeats;
+    passive.reference_rtol = options.reference_rtol;
+    passive.reference_atol = options.reference_atol;
+    passive.mujoco_integrators = options.mujoco_integrators;
+    passive.only = options.family_gaits;
+    out["family_passive"] = run_passive_family(passive);
   }
   if (!options.json_path.empty()) {
     write_json_file(options.json_path, out);

@@ -56,6 +56,43 @@ TEST(PassiveCli, PlotWritesThePhasePlaneAndTheEigenvaluesAgainstSlope) {
   EXPECT_NE(eig.out.find("stability is not lost"), std::string::npos) << eig.out;
 }
 
+TEST(PassiveCli, TheStanceIntegratorIsChosenByItsFlag) {
+  const Outcome rk4 = run("default", "passive '" + kSimplest + "' --json");
+  ASSERT_EQ(rk4.exit_code, 0) << rk4.err;
+  const Outcome cvode = run("cvode", "passive '" + kSimplest +
+                                         "' --integrator '{type: cvode, rtol: 1e-10, atol: 1e-12}'"
+                                         " --json");
+  ASSERT_EQ(cvode.exit_code, 0) << cvode.err;
+  const nlohmann::json a = nlohmann::json::parse(rk4.out), b = nlohmann::json::parse(cvode.out);
+  EXPECT_EQ(a.at("integrator").get<std::string>(), "rk4 dt 0.01 s");
+  EXPECT_EQ(b.at("integrator").get<std::string>().rfind("cvode rtol 1e-10 atol 1e-12", 0), 0u)
+      << b.at("integrator");
+  // The two fixed points agree as the library's test says (1.1e-9 measured).
+  EXPECT_NEAR(a.at("fixed_point").at("theta_rad").get<double>(),
+              b.at("fixed_point").at("theta_rad").get<double>(), 1e-8);
+}
+
+TEST(PassiveCli, ABadIntegratorIsAnErrorNamingTheFlag) {
+  struct Bad {
+    const char* name;
+    const char* value;
+    const char* says;
+  };
+  for (const Bad& bad : {Bad{"kind", "{type: rk5, dt_s: 1e-2}", "unknown integrator 'rk5'"},
+                         Bad{"negative", "{type: rk4, dt_s: -1}", "must be positive"},
+                         Bad{"no_dt", "{type: rk4}", "missing key 'dt_s'"},
+                         Bad{"cvode_dt", "{type: cvode, dt_s: 1e-3}", "only for the fixed-step"},
+                         Bad{"key", "{typo: rk4}", "unknown key 'typo'"},
+                         Bad{"yaml", "[1, 2", "not valid YAML"}}) {
+    const Outcome o =
+        run(std::string("bad_") + bad.name,
+            "passive '" + kSimplest + "' --integrator '" + std::string(bad.value) + "'");
+    EXPECT_EQ(o.exit_code, 2) << bad.name << ": " << o.err;
+    EXPECT_NE(o.err.find("--integrator"), std::string::npos) << bad.name << ": " << o.err;
+    EXPECT_NE(o.err.find(bad.says), std::string::npos) << bad.name << ": " << o.err;
+  }
+}
+
 TEST(PassiveCli, BadInputsAreClearErrors) {
   const Outcome flat = run("flat", "passive '" + kSimplest + "' --slope 0");
   EXPECT_EQ(flat.exit_code, 2);

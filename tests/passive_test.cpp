@@ -314,6 +314,88 @@ TEST(CompliantHeelStrike, FixedPointAgreesWithTheRigidOne) {
               rigid.fixed_point[3], c.max_abs_eigenvalue, rigid.max_abs_eigenvalue);
 }
 
+// --- The stance integrator -------------------------------------------------------------------
+
+SimOptions cvode_reference(const PassiveWalkOptions& o, const WalkerLegs& legs) {
+  SimOptions sim = stance_integrator(o, legs);
+  sim.integrator = IntegratorKind::cvode;
+  sim.cvode.rtol = 1e-10;
+  sim.cvode.atol = 1e-12;
+  return sim;
+}
+
+// The integrator a stride names is the one it ran: a fixed step's count is the stride's period
+// over the step (the run stops within 10 steps of the section), CVODE's and rosenbrock2's are
+// their own.
+TEST(StanceIntegrator, TheChosenIntegratorIsTheOneThatRuns) {
+  const Model model = load_model(kModels + "simplest_walker.yaml");
+  const WalkerLegs legs = find_walker_legs(model);
+  const LimitCycle& cycle = simplest_walker_cycle();
+  ASSERT_TRUE(cycle.converged) << cycle.message;
+  PassiveWalkOptions o;
+  o.slope_rad = 0.009;
+  const Stride by_default = simulate_stride(model, legs, cycle.fixed_point, o);
+  ASSERT_TRUE(by_default.ok) << by_default.failure;
+  EXPECT_EQ(by_default.integrator, "rk4 dt 0.01 s");
+  for (const double dt_s : {1e-2, 4e-3}) {
+    SimOptions rk4 = stance_integrator(o, legs);
+    rk4.dt_s = dt_s;
+    o.integrator = rk4;
+    const Stride s = simulate_stride(model, legs, cycle.fixed_point, o);
+    ASSERT_TRUE(s.ok) << s.failure;
+    const double steps = s.step_period_s / dt_s;
+    EXPECT_GE(static_cast<double>(s.integrator_steps), std::floor(steps)) << dt_s;
+    EXPECT_LE(static_cast<double>(s.integrator_steps), std::ceil(steps) + 10) << dt_s;
+  }
+  o.integrator = cvode_reference(o, legs);
+  const Stride cvode = simulate_stride(model, legs, cycle.fixed_point, o);
+  ASSERT_TRUE(cvode.ok) << cvode.failure;
+  EXPECT_EQ(cvode.integrator.rfind("cvode rtol 1e-10 atol 1e-12", 0), 0u) << cvode.integrator;
+  SimOptions rosenbrock = stance_integrator(o, legs);
+  rosenbrock.integrator = IntegratorKind::rosenbrock2;
+  rosenbrock.dt_s = 0.05;
+  rosenbrock.error_control = {1e-6, 1e-9};
+  o.integrator = rosenbrock;
+  const Stride ros2 = simulate_stride(model, legs, cycle.fixed_point, o);
+  ASSERT_TRUE(ros2.ok) << ros2.failure;
+  EXPECT_EQ(ros2.integrator.rfind("rosenbrock2", 0), 0u) << ros2.integrator;
+  // The strides agree: all three integrate the same stance phase.
+  EXPECT_LT((ros2.end - cvode.end).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((by_default.end - cvode.end).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// The default stance integrator's limit cycle against CVODE at rtol 1e-10 on both walkers (the
+// simplest walker at 0.009 rad, the compass gait at 3°). Measured (docs/passive_walking.md):
+// the fixed points differ by 1.1e-9 and 3.1e-9, the periods by 8e-9 and 8e-10 s; CVODE at rtol
+// 1e-12 differs from 1e-10 itself by 2.1e-9 and 7e-9 s, and CVODE's Newton stops at 1e-9.
+// 1e-8 and 3e-8 s hold with a margin of about 3 over both, and a step 5 times coarser fails them
+// on the compass gait (6.3e-8).
+TEST(StanceIntegrator, TheDefaultsFixedPointAgreesWithCvodes) {
+  struct Case {
+    const char* model;
+    double slope_rad;
+  };
+  for (const Case& c : {Case{"simplest_walker.yaml", 0.009}, Case{"compass_gait.yaml", 0.0523599}}) {
+    const Model model = load_model(kModels + c.model);
+    const WalkerLegs legs = find_walker_legs(model);
+    PassiveWalkOptions o;
+    o.slope_rad = c.slope_rad;
+    const LimitCycle ours = find_limit_cycle(model, legs, initial_guess(model, legs, o), o);
+    ASSERT_TRUE(ours.converged) << c.model << ": " << ours.message;
+    PassiveWalkOptions reference = o;
+    reference.integrator = cvode_reference(o, legs);
+    reference.newton_tolerance = 1e-9;  // CVODE computes the map to ~1e-10: 1e-10 may stall
+    const LimitCycle cvode = find_limit_cycle(model, legs, ours.fixed_point, reference);
+    ASSERT_TRUE(cvode.converged) << c.model << ": " << cvode.message;
+    const double error = (ours.fixed_point - cvode.fixed_point).cwiseAbs().maxCoeff();
+    EXPECT_LT(error, 1e-8) << c.model;
+    EXPECT_NEAR(ours.step_period_s, cvode.step_period_s, 3e-8) << c.model;
+    EXPECT_NEAR(ours.step_length_m, cvode.step_length_m, 1e-8) << c.model;
+    std::printf("%s: default's fixed point %.3g from CVODE 1e-10's, period %.3g s\n", c.model,
+                error, std::abs(ours.step_period_s - cvode.step_period_s));
+  }
+}
+
 // --- Bad inputs ---------------------------------------------------------------------------------
 
 TEST(PassiveWalkerInput, AModelWithoutTwoLegsIsAClearError) {

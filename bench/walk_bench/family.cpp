@@ -178,7 +178,7 @@ Json run_family(const FamilyOptions& options) {
     table.insert(table.end(), r.mujoco.begin(), r.mujoco.end());
     print_table(table, r.duration_s);
   }
-  print_family_table(rows);
+  if (!rows.empty()) print_family_table(rows);
   Json out = Json::array();
   for (const FamilyRow& r : rows) out.push_back(family_row_json(r));
   return out;

@@ -111,18 +111,20 @@ SectionState state_to_section_after_strike(const WalkerLegs& legs, double slope_
   return SectionState(slope_rad - psi_b, -rate_b, psi_a - psi_b, rate_a - rate_b);
 }
 
+SectionState state_to_section_stance_a(const WalkerLegs& legs, double slope_rad, const VecX& q,
+                                       const VecX& qd) {
+  const double psi_a = q[legs.base_pitch] + legs.offset_a_rad;
+  const double psi_b = q[legs.base_pitch] + q[legs.hip] + legs.offset_b_rad;
+  const double rate_a = qd[legs.base_pitch], rate_b = rate_a + qd[legs.hip];
+  return SectionState(slope_rad - psi_a, -rate_a, psi_b - psi_a, rate_b - rate_a);
+}
+
 namespace {
 
 // The state of leg A's stance in section coordinates (for samples: θ, θ̇ of the stance leg).
 SectionState stance_coordinates(const WalkerLegs& legs, double slope_rad, const SimState& s) {
-  const double psi_a = s.q[legs.base_pitch] + legs.offset_a_rad;
-  const double psi_b = s.q[legs.base_pitch] + s.q[legs.hip] + legs.offset_b_rad;
-  const double rate_a = s.qd[legs.base_pitch], rate_b = rate_a + s.qd[legs.hip];
-  return SectionState(slope_rad - psi_a, -rate_a, psi_b - psi_a, rate_b - rate_a);
+  return state_to_section_stance_a(legs, slope_rad, s.q, s.qd);
 }
-
-// The compliant impact is over when foot B sinks slower than this fraction of sqrt(g l).
-constexpr double kSettledRateFraction = 1e-4;
 
 // Both stride systems end their stride the same way: at the section they set `done`, after
 // which nothing moves (the run loop has no terminal events; the stride's record is taken by the
@@ -329,6 +331,14 @@ class CompliantWalkerSystem final : public System {
   }
 };
 
+
+double total_energy(const Model& model, DynamicsData& data, const SimState& s) {
+  forward_kinematics(model, s.q, s.qd, data);
+  return kinetic_energy(model, data) + potential_energy(model, data);
+}
+
+}  // namespace
+
 ContactSettings compliant_settings(const Model& model, const WalkerLegs& legs,
                                    const CompliantGround& g, const GroundPlane& plane) {
   const double k = g.stiffness_mg_per_l * model.total_mass_kg() * model.gravity_mps2() /
@@ -342,13 +352,6 @@ ContactSettings compliant_settings(const Model& model, const WalkerLegs& legs,
   s.plane = plane;
   return s;
 }
-
-double total_energy(const Model& model, DynamicsData& data, const SimState& s) {
-  forward_kinematics(model, s.q, s.qd, data);
-  return kinetic_energy(model, data) + potential_energy(model, data);
-}
-
-}  // namespace
 
 SimOptions stance_integrator(const PassiveWalkOptions& options, const WalkerLegs& legs) {
   if (options.integrator) return *options.integrator;

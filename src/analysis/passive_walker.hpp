@@ -79,6 +79,14 @@ struct CompliantGround {
   double rtol = 1e-10, atol = 1e-12;  ///< the default stance integrator's (CVODE) tolerances
 };
 
+/// The compliant impact is over (the section reached) when the new stance foot sinks slower than
+/// this fraction of sqrt(g l).
+inline constexpr double kSettledRateFraction = 1e-4;
+
+/// The contact settings of the compliant heel strike for `model` (SI gains from `g`'s units).
+ContactSettings compliant_settings(const Model& model, const WalkerLegs& legs,
+                                   const CompliantGround& g, const GroundPlane& plane);
+
 /// How to find strides and limit cycles.
 struct PassiveWalkOptions {
   double slope_rad = 0.009;
@@ -136,6 +144,10 @@ void section_to_state(const Model& model, const WalkerLegs& legs, double slope_r
 /// The section state of (q, qd) with leg B as the stance leg (just after a strike of foot B).
 SectionState state_to_section_after_strike(const WalkerLegs& legs, double slope_rad,
                                            const VecX& q, const VecX& qd);
+
+/// The section state of (q, qd) with leg A as the stance leg (the same coordinates).
+SectionState state_to_section_stance_a(const WalkerLegs& legs, double slope_rad, const VecX& q,
+                                       const VecX& qd);
 
 /// A period-one limit cycle: a fixed point of the stride map.
 struct LimitCycle {
