@@ -272,8 +272,13 @@ void print_passive_table(const std::vector<PassiveRow>& rows, int strides) {
                mj ? fmt::format("{:.1f}", mj->best.wall_s / o.command.wall_s) : "-",
                mj_accurate ? fmt::format("{:.1f}", mj_accurate->best.wall_s / o.simulation.wall_s)
                            : "-");
-    fmt::print("  {} strides, {:.4g} s simulated, {} stance steps (reference {}); MuJoCo: {}\n",
+    fmt::print("  {} strides, {:.4g} s simulated, {} stance steps (reference {}); cpu s: command "
+               "{:.3g}, strides {:.3g}{}; MuJoCo: {}\n",
                o.strides.size(), simulated, o.integrator_steps, r.reference.integrator_steps,
+               o.command.cpu_s, o.simulation.cpu_s,
+               mj ? fmt::format(", MuJoCo {:.3g} ({:.1f} x our strides)", mj->best.cpu_s,
+                                mj->best.cpu_s / o.simulation.cpu_s)
+                  : "",
                mujoco_text(r));
   }
   std::printf(
@@ -301,7 +306,9 @@ Json passive_row_json(const PassiveRow& r) {
     j["step_period"] = p.cycle.step_period_s;
     j["step_length"] = p.cycle.step_length_m;
     j["command_wall_s"] = number(p.command.wall_s);
+    j["command_cpu_s"] = number(p.command.cpu_s);
     j["strides_wall_s"] = number(p.simulation.wall_s);
+    j["strides_cpu_s"] = number(p.simulation.cpu_s);
     j["strides"] = p.strides.size();
     j["strides_time"] = p.strides_time_s();
     j["integrator_steps"] = p.integrator_steps;
@@ -325,6 +332,7 @@ Json passive_row_json(const PassiveRow& r) {
     j["largest_stable_dt_s"] = number(m.dt_s);
     j["status"] = m.run.status;
     j["wall_s"] = number(m.run.best.wall_s);
+    j["cpu_s"] = number(m.run.best.cpu_s);
     j["steps"] = m.run.mj_steps;
     j["section_error"] = number(m.error);
     j["accurate_dt_s"] = number(m.accurate_dt_s);

@@ -568,6 +568,16 @@ LimitCycle find_limit_cycle(const Model& model, const WalkerLegs& legs, const Se
 
 SectionState initial_guess(const Model& model, const WalkerLegs& legs,
                            const PassiveWalkOptions& options) {
+  if (options.heel_strike == HeelStrike::compliant) {
+    // The rigid impact's cycle is within ~1e-3 of the compliant one's (docs/passive_walking.md)
+    // and costs a few rigid strides; the grid below would cost a hundred stiff ones.
+    PassiveWalkOptions rigid = options;
+    rigid.heel_strike = HeelStrike::rigid;
+    rigid.integrator.reset();
+    const LimitCycle cycle =
+        find_limit_cycle(model, legs, initial_guess(model, legs, rigid), rigid);
+    if (cycle.converged) return cycle.fixed_point;
+  }
   // Garcia et al.'s stable gait: θ* = 0.2003 at γ = 0.009, θ* ∝ γ^(1/3), θ̇* ≈ −θ* (time in
   // sqrt(l/g)); on the section φ = 2θ. Walkers with massive legs differ (the compass gait's
   // stance angle and rates are larger, its swing leg keeps more of its rate), so a coarse grid

@@ -171,7 +171,8 @@ LimitCycle find_limit_cycle(const Model& model, const WalkerLegs& legs, const Se
 
 /// A starting guess for the stable gait on `slope_rad`: Garcia et al.'s scaling, stance angle
 /// ∝ γ^(1/3) (0.2003 at γ = 0.009), rates in the walker's time unit, then a few strides of the
-/// map itself (a stable gait attracts) when they walk.
+/// map itself (a stable gait attracts) when they walk. For the compliant heel strike: the rigid
+/// one's limit cycle, when it has one.
 SectionState initial_guess(const Model& model, const WalkerLegs& legs,
                            const PassiveWalkOptions& options);
 
