@@ -357,11 +357,7 @@ int run_bench(int argc, char** argv) {
     std::printf("\nthe family of gaits (planned into %s)\n", family.dir.string().c_str());
     out["family"] = run_family(family);
     PassiveFamilyOptions passive;
-    passive.repeats = options.repeats;
-    passive.reference_rtol = options.reference_rtol;
-    passive.reference_atol = options.reference_atol;
-    passive.mujoco_integrators = options.mujoco_integrators;
-    passive.only = options.family_gaits;
+    passive.family = family;
     out["family_passive"] = run_passive_family(passive);
   }
   if (!options.json_path.empty()) {

@@ -14,6 +14,7 @@
 #include "control/pid.hpp"
 #include "core/input_error.hpp"
 #include "model/mjcf.hpp"
+#include "walk_bench/mujoco_forces.hpp"
 
 namespace bipedsim::walk_bench {
 
@@ -161,15 +162,8 @@ class MujocoPassive {
     return {xyz[0], xyz[2]};
   }
   double along_m(int point) const { return plane_.along_m(position(point)); }
-  /// World velocity of a point, its Jacobian rows left in jacobian_.
   Vec2 velocity(const mjModel* m, const mjData* d, int point) {
-    mj_jacSite(m, d, jacobian_.data(), nullptr, site_[point]);
-    double vx = 0.0, vz = 0.0;
-    for (int k = 0; k < nv_; ++k) {
-      vx += jacobian_[k] * d->qvel[k];
-      vz += jacobian_[2 * nv_ + k] * d->qvel[k];
-    }
-    return {vx, vz};
+    return site_velocity(m, d, site_[point], jacobian_);
   }
 
   // The discrete part, at a step's start: arming and the swing foot's signal, the contact
@@ -211,8 +205,7 @@ class MujocoPassive {
       foot.anchor_m = along + (std::copysign(limit, pid) + contact_.friction.kd * along_rate) /
                                   contact_.friction.kp;
     const Vec2 f = plane_.force_N(normal, tangential);
-    for (int k = 0; k < nv_; ++k)
-      d->qfrc_applied[k] += jacobian_[k] * f.x() + jacobian_[2 * nv_ + k] * f.y();
+    apply_site_force(m, d, jacobian_, f.x(), f.y());
   }
 
   // Called by mj_forward: once a step with Euler, at each of RK4's four stages; only the first

@@ -11,6 +11,7 @@
 #include "../tests/mujoco_util.hpp"
 #include "core/input_error.hpp"
 #include "model/mjcf.hpp"
+#include "walk_bench/mujoco_forces.hpp"
 #include "scenario/robot_system.hpp"
 #include "scenario/walk.hpp"
 #include "sim/simulate.hpp"
@@ -207,23 +208,6 @@ class MujocoWalk {
     }
   }
 
-  /// World velocity (x, z) of contact point p, and its Jacobian rows in jacobian_.
-  Vec2 point_velocity(const mjModel* m, const mjData* d, int p) {
-    mj_jacSite(m, d, jacobian_.data(), nullptr, sites_[p]);
-    double vx = 0.0, vz = 0.0;
-    for (int k = 0; k < nv_; ++k) {
-      vx += jacobian_[k] * d->qvel[k];
-      vz += jacobian_[2 * nv_ + k] * d->qvel[k];
-    }
-    return {vx, vz};
-  }
-
-  /// Adds a world force (fx, fz) at the point whose Jacobian is in jacobian_: qfrc += Jᵀ f.
-  void apply_point_force(mjData* d, double fx_N, double fz_N) const {
-    for (int k = 0; k < nv_; ++k)
-      d->qfrc_applied[k] += jacobian_[k] * fx_N + jacobian_[2 * nv_ + k] * fz_N;
-  }
-
   double site_x(const mjData* d, int p) const { return d->site_xpos[3 * sites_[p]]; }
 
   bool foot_down(int foot) const { return system_.contact().foot_in_contact(state_, foot); }
@@ -317,11 +301,11 @@ class MujocoWalk {
       const int point = static_cast<int>(p);
       if (step_start) zdot_[cs_.ground_integral(point)] = 0.0;
       if (!state_.mode[cs_.in_contact(point)]) continue;
-      const Vec2 velocity = point_velocity(m, d, point);
+      const Vec2 velocity = site_velocity(m, d, sites_[p], jacobian_);
       const double fz =
           ground_force(contact_, height_m_[p], velocity.y(), state_.z[cs_.ground_integral(point)])
               .normal_N;
-      apply_point_force(d, 0.0, fz);
+      apply_site_force(m, d, jacobian_, 0.0, fz);
       if (step_start) zdot_[cs_.ground_integral(point)] = -height_m_[p];
     }
     for (std::size_t f = 0; f < layout_.feet.size(); ++f) {
@@ -329,11 +313,11 @@ class MujocoWalk {
       if (step_start) zdot_[cs_.friction_integral(foot)] = 0.0;
       const int fp = layout_.feet[f].friction_point;
       if (fp < 0 || !foot_down(foot)) continue;
-      const Vec2 velocity = point_velocity(m, d, fp);
+      const Vec2 velocity = site_velocity(m, d, sites_[fp], jacobian_);
       const double slip = state_.z[cs_.anchor(foot)] - site_x(d, fp);
       const double fx =
           pid_output(contact_.friction, slip, -velocity.x(), state_.z[cs_.friction_integral(foot)]);
-      apply_point_force(d, fx, 0.0);
+      apply_site_force(m, d, jacobian_, fx, 0.0);
       if (step_start) zdot_[cs_.friction_integral(foot)] = slip;
     }
   }

@@ -142,7 +142,7 @@ MujocoPassiveRow run_mujoco_integrator(const Model& model, const PassiveWalkOpti
   for (double units : options.mujoco_dt_units) {
     const double dt = units * legs.time_unit_s;
     MujocoPassiveRun run = run_mujoco_passive(model, o, reference.cycle.fixed_point,
-                                              options.strides, integrator, dt, options.repeats);
+                                              options.strides, integrator, dt, options.family.repeats);
     if (!run.stable) {
       if (std::isnan(row.dt_s))
         row.tried += fmt::format("{}{:.3g} s: {}", row.tried.empty() ? "" : "; ", dt, run.status);
@@ -176,7 +176,7 @@ std::vector<MujocoPassiveRow> run_mujoco(const PassiveCase& c, const PassiveWalk
                                          const PassiveFamilyOptions& options) {
   const Model model = load_model(c.model_file);
   std::vector<MujocoPassiveRow> rows;
-  for (const std::string& integrator : options.mujoco_integrators)
+  for (const std::string& integrator : options.family.mujoco_integrators)
     rows.push_back(run_mujoco_integrator(model, o, reference, integrator, options));
   return rows;
 }
@@ -191,14 +191,14 @@ PassiveRow run_case(const PassiveCase& c, const PassiveFamilyOptions& options) {
     const Model model = load_model(c.model_file);
     SimOptions cvode = stance_integrator(o, find_walker_legs(model));
     cvode.integrator = IntegratorKind::cvode;
-    cvode.cvode.rtol = options.reference_rtol;
-    cvode.cvode.atol = options.reference_atol;
+    cvode.cvode.rtol = options.family.reference_rtol;
+    cvode.cvode.atol = options.family.reference_atol;
     ref.integrator = cvode;
     ref.newton_tolerance = std::max(o.newton_tolerance, kCvodeNewtonTolerance);
   }
   row.reference = run_passive(c, ref, nullptr, options.strides, 1);
   if (!row.reference.cycle.converged) return row;
-  row.ours = run_passive(c, o, &row.reference.cycle.fixed_point, options.strides, options.repeats);
+  row.ours = run_passive(c, o, &row.reference.cycle.fixed_point, options.strides, options.family.repeats);
   if (c.heel_strike == HeelStrike::compliant) row.mujoco = run_mujoco(c, o, row.reference, options);
   return row;
 }
@@ -361,9 +361,9 @@ std::vector<std::string> passive_case_names() {
 
 Json run_passive_family(const PassiveFamilyOptions& options) {
   auto wanted = [&](const std::string& name) {
-    return options.only.empty() ||
-           std::find(options.only.begin(), options.only.end(), "passive") != options.only.end() ||
-           std::find(options.only.begin(), options.only.end(), name) != options.only.end();
+    return options.family.only.empty() ||
+           std::find(options.family.only.begin(), options.family.only.end(), "passive") != options.family.only.end() ||
+           std::find(options.family.only.begin(), options.family.only.end(), name) != options.family.only.end();
   };
   std::vector<PassiveRow> rows;
   for (const PassiveCase& c : passive_cases())

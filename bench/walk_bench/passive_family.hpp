@@ -7,18 +7,17 @@
 #include <vector>
 
 #include "io/json.hpp"
+#include "walk_bench/family.hpp"
 
 namespace bipedsim::walk_bench {
 
 struct PassiveFamilyOptions {
-  int repeats = 3;
+  /// repeats, the reference's tolerances, MuJoCo's integrators, the cases to run (`only`: by
+  /// name, or "passive" for all of them; empty: all); its dt list and dir are not used.
+  FamilyOptions family;
   int strides = 10;  ///< strides from the fixed point: the simulation timed and compared
-  double reference_rtol = 1e-10, reference_atol = 1e-12;
-  std::vector<std::string> mujoco_integrators = {"euler", "rk4"};
-  /// MuJoCo's steps in the walker's time unit sqrt(l/g), largest first; each integrator stops at
-  /// its first stable one.
+  /// MuJoCo's steps in the walker's time unit sqrt(l/g), largest first.
   std::vector<double> mujoco_dt_units = {1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5};
-  std::vector<std::string> only;  ///< case names to run; "passive": all of them; empty: all
 };
 
 /// The names of the passive cases ("passive simplest_walker rigid", ...).
