@@ -135,18 +135,24 @@ CsvTable eigenvalue_table(const Continuation& c) {
   return t;
 }
 
-int run_passive(const PassiveArgs& a) {
-  const Model model = load_model_saying_warnings(a.model);
-  const WalkerLegs legs = find_walker_legs(model);
+// The options of the flags: the slope, the heel strike, the stance integrator (--integrator,
+// read as a scenario's integrator section over the heel strike's default).
+PassiveWalkOptions walk_options(const PassiveArgs& a, const WalkerLegs& legs) {
   PassiveWalkOptions o = a.options;
   o.slope_rad = a.slope_rad;
   o.heel_strike = parse_heel_strike(a.heel_strike);
   check_slope(o.slope_rad, "--slope");
-  if (!a.integrator.empty()) {
-    SimOptions base = stance_integrator(o, legs);
-    base.duration_s = o.max_stride_time_units * legs.time_unit_s;
-    o.integrator = read_integrator_text(a.integrator, "--integrator", base);
-  }
+  if (a.integrator.empty()) return o;
+  SimOptions base = stance_integrator(o, legs);
+  base.duration_s = o.max_stride_time_units * legs.time_unit_s;
+  o.integrator = read_integrator_text(a.integrator, "--integrator", base);
+  return o;
+}
+
+int run_passive(const PassiveArgs& a) {
+  const Model model = load_model_saying_warnings(a.model);
+  const WalkerLegs legs = find_walker_legs(model);
+  const PassiveWalkOptions o = walk_options(a, legs);
   const std::string integrator = describe_integrator(stance_integrator(o, legs));
 
   SectionState guess;
