@@ -28,6 +28,7 @@
 
 #include "contact/ground_contact.hpp"
 #include "model/model.hpp"
+#include "sim/simulate.hpp"
 
 namespace bipedsim {
 
@@ -75,20 +76,39 @@ struct CompliantGround {
   /// Coulomb limit |F_t| <= μ F_n: without it the friction PID would hold the trailing foot
   /// along the slope until it has risen out of its sink, which the rigid impact does not do.
   double friction_mu = 1.0;
-  double rtol = 1e-10, atol = 1e-12;  ///< CVODE's tolerances for the stiff contact phases
+  double rtol = 1e-10, atol = 1e-12;  ///< the default stance integrator's (CVODE) tolerances
 };
+
+/// The compliant impact is over (the section reached) when the new stance foot sinks slower than
+/// this fraction of sqrt(g l).
+inline constexpr double kSettledRateFraction = 1e-4;
+
+/// The contact settings of the compliant heel strike for `model` (SI gains from `g`'s units).
+ContactSettings compliant_settings(const Model& model, const WalkerLegs& legs,
+                                   const CompliantGround& g, const GroundPlane& plane);
 
 /// How to find strides and limit cycles.
 struct PassiveWalkOptions {
   double slope_rad = 0.009;
   HeelStrike heel_strike = HeelStrike::rigid;
   CompliantGround compliant;
-  double step_time_units = 2e-3;      ///< the rigid stance phase's RK4 step, in sqrt(l/g)
+  /// The rigid stance phase's default RK4 step, in sqrt(l/g): its fixed point agrees with CVODE's
+  /// at rtol 1e-10 as well as 2e-3's did (docs/passive_walking.md, "The stance integrator").
+  double step_time_units = 1e-2;
+  /// The stance phase's integrator: its kind, dt_s (s of the model's time; CVODE: the output
+  /// grid only), CVODE's tolerances and rosenbrock2's error control (SimOptions' integrator
+  /// fields; the stride sets the duration and the output rate). nullopt: the heel strike's own,
+  /// as stance_integrator says.
+  std::optional<SimOptions> integrator;
   double max_stride_time_units = 12;  ///< no heel strike by then: the walker fell or stopped
   double newton_tolerance = 1e-10;    ///< on max |F(x) − x| (the map is computed to ~1e-11)
   int newton_max_iterations = 30;
   double jacobian_step = 1e-5;        ///< central finite differences of the stride map
 };
+
+/// The stance phase's integrator of `options`: options.integrator, or the heel strike's default:
+/// rigid, RK4 at step_time_units; compliant, CVODE at compliant.rtol and atol.
+SimOptions stance_integrator(const PassiveWalkOptions& options, const WalkerLegs& legs);
 
 /// One sample of a stride, for the phase-plane plot: the stance leg's (θ, θ̇) and the swing leg's.
 struct StrideSample {
@@ -109,6 +129,8 @@ struct Stride {
   double impact_jump_energy_J = 0.0;
   double trailing_foot_normal_rate = 0.0;     ///< of foot A just after the strike (> 0: leaves)
   std::vector<StrideSample> samples;          ///< filled when asked for (sample_interval_s > 0)
+  std::string integrator;                     ///< describe_integrator of the stance integrator
+  long long integrator_steps = 0;             ///< its steps (CVODE: internal steps)
 };
 
 /// Simulates one stride with the project's engine (System + simulate()). `sample_interval_s` > 0
@@ -122,6 +144,10 @@ void section_to_state(const Model& model, const WalkerLegs& legs, double slope_r
 /// The section state of (q, qd) with leg B as the stance leg (just after a strike of foot B).
 SectionState state_to_section_after_strike(const WalkerLegs& legs, double slope_rad,
                                            const VecX& q, const VecX& qd);
+
+/// The section state of (q, qd) with leg A as the stance leg (the same coordinates).
+SectionState state_to_section_stance_a(const WalkerLegs& legs, double slope_rad, const VecX& q,
+                                       const VecX& qd);
 
 /// A period-one limit cycle: a fixed point of the stride map.
 struct LimitCycle {
@@ -145,7 +171,8 @@ LimitCycle find_limit_cycle(const Model& model, const WalkerLegs& legs, const Se
 
 /// A starting guess for the stable gait on `slope_rad`: Garcia et al.'s scaling, stance angle
 /// ∝ γ^(1/3) (0.2003 at γ = 0.009), rates in the walker's time unit, then a few strides of the
-/// map itself (a stable gait attracts) when they walk.
+/// map itself (a stable gait attracts) when they walk. For the compliant heel strike: the rigid
+/// one's limit cycle, when it has one.
 SectionState initial_guess(const Model& model, const WalkerLegs& legs,
                            const PassiveWalkOptions& options);
 
