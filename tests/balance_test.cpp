@@ -142,11 +142,11 @@ TEST(Balance, PaperRobotHoldsTenNewtonSecondsWithoutAStep) {
   expect_held(stand("hold_backward", model, -50), "50 N backward for 0.2 s");
 }
 
-// 62 N forward for 0.2 s (12.4 N·s) and 66 N backward (13.2 N·s): beyond what the ankles hold
-// (measured without a step: 60 N held, 61 N fell, either way).
+// 66 N for 0.2 s (13.2 N·s) forward and backward: beyond what the ankles and hips hold
+// (measured without a step: 63 N forward and 61 N backward held, 64 N and -62 N fell).
 TEST(Balance, PaperRobotStepsWhenTheAnklesCannotHoldAndStandsAgain) {
   const std::string model = slurp(kPaperModel);
-  expect_stepped_and_stood("step_forward", model, 62, "0.85");
+  expect_stepped_and_stood("step_forward", model, 66, "0.85");
   expect_stepped_and_stood("step_backward", model, -66, "0.85");
 }
 
@@ -158,7 +158,7 @@ TEST(Balance, AnotherBipedOfThePapersTopologyHoldsAndSteps) {
               "long legs, 10 N·s");
   expect_held(stand("long_hold_backward", model, -50, "{type: balance}", "0.95"),
               "long legs, -10 N·s");
-  expect_stepped_and_stood("long_step_forward", model, 62, "0.95");
+  expect_stepped_and_stood("long_step_forward", model, 66, "0.95");
   expect_stepped_and_stood("long_step_backward", model, -66, "0.95");
 }
 

@@ -22,6 +22,8 @@ constexpr double kRestepDwell = 0.4;
 constexpr double kSunkDepth_m = 0.01;
 // In a step's second half a swing sole down to the stance sole's level is a touchdown.
 constexpr double kDownHeight_m = 0.0;
+// The largest sag compensation of a servo's target (a fall must not wind it up without bound).
+constexpr double kMaxSag_rad = 0.5;
 
 enum class Phase { stand = 0, step = 1, settle = 2, close = 3 };
 
@@ -32,14 +34,17 @@ struct Parameters {
   double step_beyond_m = 0.0, foot_clearance_m = 0.0, blend_s = 0.05, start_s = 0.0;
   double signal_off_delay_s = 0.02, signal_lead_s = 0.03, cop_time_s = 0.0,
          rate_filter_s = 0.0;
+  // −1: not given (0 is a value: no look-ahead, no compensation).
+  double step_lookahead_s = -1.0, sag_time_s = -1.0;
 };
 
 // The controller's memory (SimState::z): these slots, then three blocks of one per servo.
 enum Slot {
   kStart, kPhase, kPhaseStart, kStance, kAnkle0, kAnkle1, kStepZmp, kSwingFrom, kLanding,
-  kBlendStart, kBlendTime, kStartCom, kCopShift, kComRate, kSunk, kHeightFrom, kSlots
+  kBlendStart, kBlendTime, kStartCom, kCopShift, kComRate, kSunk, kHeightFrom, kCaptureLast,
+  kCaptureRate, kSettleFrom, kSlots
 };
-enum Block { kFrom, kPrevious, kGuess, kBlocks };
+enum Block { kFrom, kPrevious, kGuess, kSag, kBlocks };
 
 // The quintic ramp 10u³ − 15u⁴ + 6u⁵ of u in [0, 1]: zero rate and acceleration at both ends.
 double quintic(double u) {
@@ -50,6 +55,7 @@ double quintic(double u) {
 // What the sensors say, in the plan frame (x along the ground from where the run started).
 struct Estimate {
   double com_m = 0.0, rate_mps = 0.0, height_m = 0.0, capture_m = 0.0;
+  double capture_rate_mps = 0.0;  // ξ̇, low-passed
   double other_ankle_m = 0.0;  // the other foot's ankle relative to the stance one
   double other_sole_above_m = 0.0;  // the other sole's lowest point above the stance one's
   // From the soles' force sensors; NaN while they carry less than a tenth of the weight.
@@ -91,6 +97,7 @@ class Balance final : public Controller {
   void command_targets(const SensorReadings& r, const Estimate& e, std::span<double> state,
                        ControllerCommand& command) const;
   bool reaches(double step_m) const;
+  double height_m(double t_s, std::span<const double> state) const;
   void set_max_step();
   double block(std::span<const double> state, Block b, int servo) const {
     return state[kSlots + b * biped_.servos + servo];
@@ -119,6 +126,8 @@ Balance::Balance(const ControllerContext& c, Parameters p)
   if (p_.start_s == 0.0) p_.start_s = 4.0 * time_constant_s_;
   if (p_.cop_time_s == 0.0) p_.cop_time_s = 0.2 * time_constant_s_;
   if (p_.rate_filter_s == 0.0) p_.rate_filter_s = 0.05 * time_constant_s_;
+  if (p_.step_lookahead_s < 0.0) p_.step_lookahead_s = 0.4 * time_constant_s_;
+  if (p_.sag_time_s < 0.0) p_.sag_time_s = 0.4 * time_constant_s_;
   if (p_.foot_clearance_m == 0.0) p_.foot_clearance_m = leg.ankle_height_m;
   if (p_.hip_gain_radpm == 0.0) p_.hip_gain_radpm = 1.0 / (0.5 * sole_m);
   if (!(p_.step_margin_m > -0.5 * sole_m))
@@ -140,10 +149,12 @@ std::string Balance::state_name(int i) const {
                                 "step ZMP",       "swing start x",  "landing x",
                                 "blend start",    "blend time",     "start CoM",
                                 "CoP shift",      "CoM rate",       "swing foot sunk",
-                                "CoM height from"};
+                                "CoM height from", "capture point last tick",
+                                "capture point rate", "settle from"};
   static_assert(sizeof(names) / sizeof(names[0]) == kSlots);
   if (i < kSlots) return names[i];
-  static const char* blocks[] = {"blend from", "previous target", "leg solution"};
+  static const char* blocks[] = {"blend from", "previous target", "leg solution",
+                                 "sag compensation"};
   return fmt::format("{} {}", blocks[(i - kSlots) / biped_.servos], (i - kSlots) % biped_.servos);
 }
 
@@ -194,6 +205,7 @@ void Balance::start(const SensorReadings& r, std::span<double> state) const {
   begin_blend(r.time_s, p_.start_s, state);
   const std::vector<double> guess = crouched_angles(biped_);
   for (int s = 0; s < biped_.servos; ++s) block(state, kGuess, s) = guess[s];
+  state[kCaptureLast] = estimate(r, state).capture_m;
 }
 
 Estimate Balance::estimate(const SensorReadings& r, std::span<const double> state) const {
@@ -205,6 +217,7 @@ Estimate Balance::estimate(const SensorReadings& r, std::span<const double> stat
   e.height_m = at.com_m.y() + biped_.legs[s].ankle_height_m;
   e.capture_m = capture_point_m({e.com_m, e.rate_mps},
                                 lipm_time_constant_s(e.height_m, biped_.model->gravity_mps2()));
+  e.capture_rate_mps = state[kCaptureRate];
   e.other_ankle_m = at.other_ankle_m.x();
   e.other_sole_above_m = at.other_sole_above_m;
   // Σ N_i x_i / Σ N_i over the points of both soles, each at its place on its flat foot.
@@ -256,6 +269,7 @@ void Balance::begin_step(const SensorReadings& r, const Estimate& e,
     swing = (a0 < a1) == ahead ? 0 : 1;
   }
   const int stance = 1 - swing;
+  state[kHeightFrom] = height_m(r.time_s, state);
   state[kPhase] = static_cast<double>(Phase::step);
   state[kPhaseStart] = r.time_s;
   state[kSunk] = 0;
@@ -269,8 +283,11 @@ void Balance::begin_step(const SensorReadings& r, const Estimate& e,
 
 // ξ beyond the support's usable CoP range by more than step_margin_m.
 bool Balance::outside(const Estimate& e, const Support& support) const {
-  return e.capture_m > support.front_m + p_.step_margin_m ||
-         e.capture_m < support.back_m - p_.step_margin_m;
+  const double predicted_m = e.capture_m + e.capture_rate_mps * p_.step_lookahead_s;
+  for (const double xi : {e.capture_m, predicted_m})
+    if (xi > support.front_m + p_.step_margin_m || xi < support.back_m - p_.step_margin_m)
+      return true;
+  return false;
 }
 
 void Balance::update_phase(const SensorReadings& r, const Estimate& e,
@@ -294,9 +311,17 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
                                          e.other_sole_above_m < kDownHeight_m))
         return;
       // Touchdown: the foot is where it came down, the CoM as low as the step left it.
-      state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
-      state[kHeightFrom] = e.height_m;
-      return next(Phase::settle);
+      {
+        const double goal_m = support(t, state).reference_m + state[kCopShift];
+        state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
+        state[kHeightFrom] = e.height_m;
+        next(Phase::settle);
+        state[kSettleFrom] = e.capture_m;
+        const Support both = support(t, state);
+        state[kSettleFrom] = std::clamp(e.capture_m, both.back_m, both.front_m);
+        state[kCopShift] = goal_m - state[kSettleFrom];
+        return;
+      }
     case Phase::settle: {
       // Another step when ξ has left both soles' range; else the rear foot closes beside the one
       // the CoM has moved over, once ξ is within that one's sole.
@@ -335,7 +360,7 @@ Balance::Support Balance::support(double t_s, std::span<const double> state) con
                std::max(a_stance, a_other) + leg.toe_m - inset_m_};
   if (phase == Phase::settle) {
     const double u = quintic((t_s - state[kPhaseStart]) / p_.settle_s);
-    both.reference_m = a_stance + u * (a_other - a_stance) + leg.sole_centre_m;
+    both.reference_m = state[kSettleFrom] + u * (a_other + leg.sole_centre_m - state[kSettleFrom]);
     return both;
   }
   const double start = state[kStartCom], middle = 0.5 * (a_stance + a_other) + leg.sole_centre_m;
@@ -356,6 +381,16 @@ Balance::CopGoal Balance::cop_goal(double t_s, const Estimate& e,
   return goal;
 }
 
+// The posture's CoM height: z_c standing; after a touchdown, and in a step that follows one,
+// from the height the phase started at back to z_c by the quintic over the phase.
+double Balance::height_m(double t_s, std::span<const double> state) const {
+  const auto phase = static_cast<Phase>(state[kPhase]);
+  if (phase != Phase::settle && phase != Phase::step) return p_.com_height_m;
+  const double over_s = phase == Phase::settle ? p_.settle_s : p_.step_time_s;
+  return state[kHeightFrom] + (p_.com_height_m - state[kHeightFrom]) *
+                                  quintic((t_s - state[kPhaseStart]) / over_s);
+}
+
 // Ankle strategy: the posture's CoM at x_ref + u, u the CoP shift that the tick moves until the
 // soles' sensed CoP is the one wanted; hip strategy: what the support cannot take,
 // k_h (p_wanted − p), bends the torso toward the push (a positive pitch is forward). In a step
@@ -372,11 +407,7 @@ BipedPoseGoal Balance::goal(double t_s, const Estimate& e, std::span<const doubl
     g.pitch_rad = std::clamp(p_.hip_gain_radpm * (cop.wanted_m - cop.cop_m), -p_.max_pitch_rad,
                              p_.max_pitch_rad);
   // The CoM's height: after a touchdown from where the step left it back to z_c by the quintic.
-  double height_m = p_.com_height_m;
-  if (phase == Phase::settle)
-    height_m = state[kHeightFrom] + (p_.com_height_m - state[kHeightFrom]) *
-                                        quintic((t_s - state[kPhaseStart]) / p_.settle_s);
-  g.com_m = Vec2(cop.reference_m + state[kCopShift] - stance_m, height_m);
+  g.com_m = Vec2(cop.reference_m + state[kCopShift] - stance_m, height_m(t_s, state));
   g.other_ankle_m = Vec2(state[kAnkle0 + other] - stance_m, 0.0);
   if (phase != Phase::step && phase != Phase::close) return g;
   const double sigma = std::clamp((t_s - state[kPhaseStart]) / p_.step_time_s, 0.0, 1.0);
@@ -421,8 +452,16 @@ void Balance::command_targets(const SensorReadings& r, const Estimate& e, std::s
     const double from = block(state, kFrom, s);
     const double target = from + w * (angles[s] - from);
     const double target_before = from + w_before * (earlier[s] - from);
-    command.value[s] = target;
-    command.target_rate_radps[s] = first ? 0.0 : (target - target_before) / period_s_;
+    // The servo's sag compensation c: ċ = (target − θ_sensed) / sag_time_s, held to ±kMaxSag_rad;
+    // the servo is sent target + c at the rate of the plan plus ċ.
+    double& sag = block(state, kSag, s);
+    const double sag_rate =
+        p_.sag_time_s > 0 ? (target - r.joint_angle_rad[s]) / p_.sag_time_s : 0.0;
+    const double next_sag = std::clamp(sag + period_s_ * sag_rate, -kMaxSag_rad, kMaxSag_rad);
+    command.value[s] = target + sag;
+    command.target_rate_radps[s] =
+        (first ? 0.0 : (target - target_before) / period_s_) + (next_sag - sag) / period_s_;
+    sag = next_sag;
     block(state, kPrevious, s) = target;
   }
 }
@@ -433,7 +472,13 @@ void Balance::tick(const SensorReadings& r, std::span<double> state,
   // rates ring for a few ms at every touchdown of the stiff ground.
   const double raw_mps =
       estimate_com(biped_, r, static_cast<int>(state[kStance])).com_velocity_mps.x();
-  state[kComRate] += period_s_ / (p_.rate_filter_s + period_s_) * (raw_mps - state[kComRate]);
+  const double gain = period_s_ / (p_.rate_filter_s + period_s_);
+  state[kComRate] += gain * (raw_mps - state[kComRate]);
+  const Estimate before = estimate(r, state);
+  if (r.time_s > state[kStart])
+    state[kCaptureRate] +=
+        gain * ((before.capture_m - state[kCaptureLast]) / period_s_ - state[kCaptureRate]);
+  state[kCaptureLast] = before.capture_m;
   update_phase(r, estimate(r, state), state);
   const Estimate e = estimate(r, state);  // in the frame of the phase's stance foot
   // The CoP shift integrates the sensed CoP's error: u̇ = (p_sensed − p) / cop_time_s.
@@ -479,6 +524,8 @@ std::shared_ptr<const Controller> make_balance(const ControllerContext& c) {
   read("start_s", p.start_s, false);
   read("cop_time_s", p.cop_time_s, false);
   read("rate_filter_s", p.rate_filter_s, false);
+  read("step_lookahead_s", p.step_lookahead_s, true);
+  read("sag_time_s", p.sag_time_s, true);
   if (c.has("step_margin_m")) p.step_margin_m = c.parameter("step_margin_m", 0.0);
   if (!(p.max_pitch_rad < 1.0))
     throw ControllerParameterError("max_pitch_rad",
@@ -491,7 +538,7 @@ std::shared_ptr<const Controller> make_balance(const ControllerContext& c) {
 ControllerType balance_type() {
   return {{"com_height_m", "ankle_gain", "hip_gain_radpm", "max_pitch_rad", "step_margin_m",
            "step_time_s", "settle_s", "max_step_m", "step_beyond_m", "foot_clearance_m",
-           "blend_s", "start_s", "cop_time_s", "rate_filter_s"},
+           "blend_s", "start_s", "cop_time_s", "rate_filter_s", "step_lookahead_s", "sag_time_s"},
           make_balance};
 }
 
