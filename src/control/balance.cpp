@@ -90,7 +90,7 @@ class Balance final : public Controller {
   struct CopGoal {
     double reference_m = 0.0, wanted_m = 0.0, cop_m = 0.0;
   };
-  bool outside(const Estimate& e, const Support& support) const;
+  bool outside(const Estimate& e, const Support& support, double lookahead_s) const;
   CopGoal cop_goal(double t_s, const Estimate& e, std::span<const double> state) const;
   void posture(const SensorReadings& r, const BipedPoseGoal& g, std::span<const double> state,
                std::vector<double>& angles) const;
@@ -282,8 +282,8 @@ void Balance::begin_step(const SensorReadings& r, const Estimate& e,
 }
 
 // ξ beyond the support's usable CoP range by more than step_margin_m.
-bool Balance::outside(const Estimate& e, const Support& support) const {
-  const double predicted_m = e.capture_m + e.capture_rate_mps * p_.step_lookahead_s;
+bool Balance::outside(const Estimate& e, const Support& support, double lookahead_s) const {
+  const double predicted_m = e.capture_m + e.capture_rate_mps * lookahead_s;
   for (const double xi : {e.capture_m, predicted_m})
     if (xi > support.front_m + p_.step_margin_m || xi < support.back_m - p_.step_margin_m)
       return true;
@@ -302,7 +302,7 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
   };
   switch (static_cast<Phase>(state[kPhase])) {
     case Phase::stand:
-      if (t - state[kStart] >= p_.start_s && outside(e, support(t, state)))
+      if (t - state[kStart] >= p_.start_s && outside(e, support(t, state), p_.step_lookahead_s))
         begin_step(r, e, state);
       return;
     case Phase::step:
@@ -325,7 +325,7 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
     case Phase::settle: {
       // Another step when ξ has left both soles' range; else the rear foot closes beside the one
       // the CoM has moved over, once ξ is within that one's sole.
-      if (in_phase >= kRestepDwell * time_constant_s_ && outside(e, support(t, state)))
+      if (in_phase >= kRestepDwell * time_constant_s_ && outside(e, support(t, state), 0.0))
         return begin_step(r, e, state);
       state[kStance] = other;
       const Support front = support(t, state);

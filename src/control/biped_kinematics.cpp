@@ -34,6 +34,8 @@ LegKinematics find_leg(const BipedKinematics& biped, const ControllerJoints& joi
     if (leg.servo[k] < 0)
       throw ControllerParameterError("type", fmt::format("joint '{}' has no servo", j->name));
     leg.q[k] = model.joint_coordinate(j->name);
+    if (k == 1 && j->limits && std::isfinite(j->limits->lower_rad))
+      leg.knee_min_rad = j->limits->lower_rad;
     body = j->parent;
   }
   const Vec2 ankle = point_position(data, leg.q[2], Vec2::Zero());
@@ -129,7 +131,7 @@ bool solve_leg(const BipedKinematics& biped, const LegKinematics& leg, VecX& q, 
   };
   for (int iter = 0; iter < 20; ++iter) {
     const Eigen::Vector3d r = residual();
-    if (r.norm() < 1e-10) return true;
+    if (r.norm() < 1e-10) return q[leg.q[1]] >= leg.knee_min_rad;
     Eigen::Matrix3d jac;
     for (int k = 0; k < 3; ++k) {
       const double keep = q[leg.q[k]];
@@ -142,7 +144,7 @@ bool solve_leg(const BipedKinematics& biped, const LegKinematics& leg, VecX& q, 
     if (step.norm() > 0.3) step *= 0.3 / step.norm();
     for (int k = 0; k < 3; ++k) q[leg.q[k]] += step[k];
   }
-  return residual().norm() < 1e-8;
+  return residual().norm() < 1e-8 && q[leg.q[1]] >= leg.knee_min_rad;
 }
 
 bool biped_pose(const BipedKinematics& biped, const BipedPoseGoal& goal,

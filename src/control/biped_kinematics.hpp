@@ -24,6 +24,9 @@ struct LegKinematics {
   double sole_centre_m = 0.0;   ///< the sole's middle ahead of the ankle: the ZMP's foothold
   double heel_m = 0.0, toe_m = 0.0;  ///< the sole's back and front ends, ahead of the ankle
   double flat_angle_rad = 0.0;  ///< the foot link's world angle standing flat
+  /// The knee's smallest angle a solution may have: the model's lower limit, else 0 (straight);
+  /// below it the knee would bend the other way (the other branch of the leg's kinematics).
+  double knee_min_rad = 0.0;
   /// Each contact point's x ahead of the ankle, foot flat, in the order of the model's points
   /// (that of FootReading::point_normal_N).
   std::vector<double> point_x_m;
@@ -57,7 +60,8 @@ BipedKinematics biped_kinematics(const std::shared_ptr<const Model>& model,
                                  const ControllerJoints& joints, const std::string& controller);
 
 /// Newton on the model's forward kinematics: the leg's three coordinates in `q` moved so its
-/// ankle is at `ankle_target` (world) with its foot flat. False when it does not converge.
+/// ankle is at `ankle_target` (world) with its foot flat. False when it does not converge or
+/// converges with the knee below `knee_min_rad` (bent the other way).
 bool solve_leg(const BipedKinematics& biped, const LegKinematics& leg, VecX& q, Vec2 ankle_target,
                DynamicsData& data);
 
