@@ -2,9 +2,10 @@
 // robot with the paper's servo gains holds 10 N·s pushes forward and backward without a step; a
 // push the ankles cannot hold (it falls with stepping switched off) is recovered by a capture
 // step, after which it stands again on both feet; the same on a second biped of the paper's
-// topology; the capture point it steers by is the LIPM's closed form from the sensors; bad
-// parameters are exit-2 errors naming the key. (The 20 N·s with a step is not reached:
-// docs/controllers.md has the measured limits.)
+// topology; 20 N·s pushes (the target) are recovered by stepping on both robots, and
+// every push up to it is survived; the capture point it steers by is the LIPM's closed form from
+// the sensors; bad parameters are exit-2 errors naming the key. docs/controllers.md has the
+// measured limits.
 //
 // "Fell" is the project's: the run's summary says `"fell": true` when at a logged sample the hip
 // was below fall.min_hip_height_m or |pitch| above fall.max_pitch_rad (src/scenario/runner.cpp,
@@ -60,19 +61,21 @@ double ankles_apart_m(const bipedsim::Model& model, const bipedsim::CsvTable& lo
   return std::abs(ankle_x("ankle_l") - ankle_x("ankle_r"));
 }
 
-// Writes the model and a 6 s stand (the hip at z_hip, all angles 0) with a push of force_N on the
-// torso, 0.25 m above its bottom, from 1.5 s to 1.7 s; runs it; reads the log.
+// Writes the model and a stand of duration_s (the hip at z_hip, all angles 0) with a push of
+// force_N on the torso, 0.25 m above its bottom, from 1.5 s for push_s; runs it; reads the log.
 Stand stand(const std::string& name, const std::string& model_text, double force_N,
-            const std::string& controller = "{type: balance}", const std::string& z_hip = "0.85") {
+            const std::string& controller = "{type: balance}", const std::string& z_hip = "0.85",
+            double push_s = 0.2, double duration_s = 6) {
   const fs::path dir = bipedsim::cli_test::temp_dir("balance_test", name);
   std::ofstream(dir / "model.yaml") << model_text;
   std::ofstream(dir / "stand.yaml")
-      << "model: model.yaml\nduration_s: 6\noutput: {rate_hz: 200}\n"
+      << "model: model.yaml\nduration_s: " + fmt::format("{}", duration_s) +
+             "\noutput: {rate_hz: 200}\n"
          "initial: {q: {z_hip: " + z_hip + "}}\nfall: {min_hip_height_m: 0.6, max_pitch_rad: "
          "0.5}\ncontroller: " + controller + "\n" +
              fmt::format("pushes: [{{body: torso, point_m: [0, 0.25], force_N: [{}, 0], "
-                         "start_s: 1.5, end_s: 1.7}}]\n",
-                         force_N);
+                         "start_s: 1.5, end_s: {}}}]\n",
+                         force_N, 1.5 + push_s);
   const Outcome o = bipedsim::cli_test::run(
       "balance_test", name, "run '" + (dir / "stand.yaml").string() + "' -o '" +
                                 (dir / "out").string() + "' --no-report -q");
@@ -119,13 +122,14 @@ void expect_held(const Stand& s, const std::string& what) {
 // lands where it came down), the torso upright within 0.1 rad (measured |pitch| <= 0.06 rad one
 // second after the last touchdown) and at rest (hip speed < 0.02 m/s).
 void expect_stepped_and_stood(const std::string& name, const std::string& model, double force_N,
-                              const std::string& z_hip) {
+                              const std::string& z_hip, double push_s = 0.2,
+                              double duration_s = 6) {
   const Stand held = stand(name + "_no_step", model, force_N, "{type: balance, step_margin_m: 10}",
-                           z_hip);
+                           z_hip, push_s);
   ASSERT_EQ(held.exit_code, 0) << name << ": " << held.err;
   EXPECT_TRUE(held.fell) << name << ": the ankles and hips alone hold it";
   EXPECT_EQ(held.liftoffs, 0) << name;
-  const Stand s = stand(name, model, force_N, "{type: balance}", z_hip);
+  const Stand s = stand(name, model, force_N, "{type: balance}", z_hip, push_s, duration_s);
   ASSERT_EQ(s.exit_code, 0) << name << ": " << s.err;
   EXPECT_FALSE(s.fell) << name;
   EXPECT_GE(s.liftoffs, 2) << name;
@@ -150,6 +154,26 @@ TEST(Balance, PaperRobotStepsWhenTheAnklesCannotHoldAndStandsAgain) {
   expect_stepped_and_stood("step_backward", model, -66, "0.85");
 }
 
+// The target: 20 N·s with a step, 100 N for 0.2 s forward and backward (measured limits
+// with 5 N steps: 115 N forward, -110 N backward; docs/controllers.md).
+TEST(Balance, PaperRobotRecoversFromTwentyNewtonSecondsByStepping) {
+  const std::string model = slurp(kPaperModel);
+  expect_stepped_and_stood("twenty_forward", model, 100, "0.85");
+  expect_stepped_and_stood("twenty_backward", model, -100, "0.85");
+}
+
+// Every push between 12 and 20 N·s (60 to 100 N for 0.2 s, 10 N apart) either way is survived:
+// the limit is not one lucky force.
+TEST(Balance, PaperRobotSurvivesEveryPushUpToTwentyNewtonSeconds) {
+  const std::string model = slurp(kPaperModel);
+  for (const double force_N : {60.0, 70.0, 80.0, 90.0, -60.0, -70.0, -80.0, -90.0}) {
+    const Stand s = stand(fmt::format("survive_{}", force_N), model, force_N);
+    ASSERT_EQ(s.exit_code, 0) << force_N << ": " << s.err;
+    EXPECT_FALSE(s.fell) << force_N << " N for 0.2 s";
+    EXPECT_TRUE(s.both_feet_down) << force_N;
+  }
+}
+
 // The controller's parameters as for the paper's robot: its heights, reach and feet follow
 // the model.
 TEST(Balance, AnotherBipedOfThePapersTopologyHoldsAndSteps) {
@@ -160,6 +184,17 @@ TEST(Balance, AnotherBipedOfThePapersTopologyHoldsAndSteps) {
               "long legs, -10 N·s");
   expect_stepped_and_stood("long_step_forward", model, 66, "0.95");
   expect_stepped_and_stood("long_step_backward", model, -66, "0.95");
+}
+
+// 20 N·s on the second biped, as 100 N for 0.2 s and as 200 N for 0.1 s, forward and backward
+// (measured limits: 0.2 s to 120 N and -115 N, 0.1 s to 210 N and -210 N). 200 N forward takes
+// three steps and the closing ones (the last touchdown at 5.2 s): it is given 7 s to come to rest.
+TEST(Balance, AnotherBipedRecoversFromTwentyNewtonSecondsByStepping) {
+  const std::string model = long_legged_model();
+  expect_stepped_and_stood("long_twenty_forward", model, 100, "0.95");
+  expect_stepped_and_stood("long_twenty_backward", model, -100, "0.95");
+  expect_stepped_and_stood("long_twenty_short_forward", model, 200, "0.95", 0.1, 7);
+  expect_stepped_and_stood("long_twenty_short_backward", model, -200, "0.95", 0.1);
 }
 
 // The capture point the controller steers by, from what the sensors give (joint angles and
@@ -229,6 +264,8 @@ TEST(Balance, BadParametersNameTheKey) {
       {"{type: balance, step_margin_m: -0.2}", "'controller.step_margin_m': -0.2 m must be >"},
       {"{type: balance, step_time_s: 0.04}", "'controller.step_time_s': 0.04 s must be longer"},
       {"{type: balance, rate_filter_s: -0.01}", "'controller.rate_filter_s': -0.01 must be > 0"},
+      {"{type: balance, step_lookahead_s: -0.1}", "'controller.step_lookahead_s': -0.1 must be >= 0"},
+      {"{type: balance, sag_time_s: -1}", "'controller.sag_time_s': -1 must be >= 0"},
       {"{type: balance, ankle_gian: 1}", "(did you mean 'ankle_gain'?)"},
       {"{type: balanse}", "unknown controller type 'balanse' (did you mean 'balance'?)"},
   };
