@@ -77,6 +77,8 @@ class Balance final : public Controller {
   Estimate estimate(const SensorReadings& r, std::span<const double> state) const;
   void update_phase(const SensorReadings& r, const Estimate& e, std::span<double> state) const;
   void begin_step(const SensorReadings& r, const Estimate& e, std::span<double> state) const;
+  void enter(Phase phase, double t_s, std::span<double> state) const;
+  void touch_down(double t_s, const Estimate& e, std::span<double> state) const;
   double landing_m(double t_s, const Estimate& e, std::span<const double> state) const;
   void begin_blend(double t_s, double blend_s, std::span<double> state) const;
   // The posture's goal now.
@@ -281,7 +283,8 @@ void Balance::begin_step(const SensorReadings& r, const Estimate& e,
   begin_blend(r.time_s, p_.blend_s, state);
 }
 
-// ξ beyond the support's usable CoP range by more than step_margin_m.
+// ξ, or ξ extrapolated over lookahead_s at its rate, ξ + ξ̇ τ, beyond the support's usable CoP
+// range by more than step_margin_m: a push is stepped for while its ξ is still on the sole.
 bool Balance::outside(const Estimate& e, const Support& support, double lookahead_s) const {
   const double predicted_m = e.capture_m + e.capture_rate_mps * lookahead_s;
   for (const double xi : {e.capture_m, predicted_m})
@@ -290,16 +293,32 @@ bool Balance::outside(const Estimate& e, const Support& support, double lookahea
   return false;
 }
 
+void Balance::enter(Phase phase, double t_s, std::span<double> state) const {
+  state[kPhase] = static_cast<double>(phase);
+  state[kPhaseStart] = t_s;
+  state[kSunk] = 0;
+  begin_blend(t_s, p_.blend_s, state);
+}
+
+// Touchdown: the foot is where it came down, the CoM as low as the step left it. The CoM's
+// reference starts at ξ (held to both soles' range), and the CoP shift is set so that the
+// posture's CoM goal stays where it was (x_ref + u continuous).
+void Balance::touch_down(double t_s, const Estimate& e, std::span<double> state) const {
+  const int stance = static_cast<int>(state[kStance]), other = 1 - stance;
+  const double goal_m = support(t_s, state).reference_m + state[kCopShift];
+  state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
+  state[kHeightFrom] = e.height_m;
+  enter(Phase::settle, t_s, state);
+  const Support both = support(t_s, state);
+  state[kSettleFrom] = std::clamp(e.capture_m, both.back_m, both.front_m);
+  state[kCopShift] = goal_m - state[kSettleFrom];
+}
+
 void Balance::update_phase(const SensorReadings& r, const Estimate& e,
                            std::span<double> state) const {
   const double t = r.time_s, in_phase = t - state[kPhaseStart];
   const int stance = static_cast<int>(state[kStance]), other = 1 - stance;
-  const auto next = [&](Phase phase) {
-    state[kPhase] = static_cast<double>(phase);
-    state[kPhaseStart] = t;
-    state[kSunk] = 0;
-    begin_blend(t, p_.blend_s, state);
-  };
+  const auto next = [&](Phase phase) { enter(phase, t, state); };
   switch (static_cast<Phase>(state[kPhase])) {
     case Phase::stand:
       if (t - state[kStart] >= p_.start_s && outside(e, support(t, state), p_.step_lookahead_s))
@@ -310,18 +329,7 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
       if (in_phase < p_.step_time_s && !(in_phase > 0.5 * p_.step_time_s &&
                                          e.other_sole_above_m < kDownHeight_m))
         return;
-      // Touchdown: the foot is where it came down, the CoM as low as the step left it.
-      {
-        const double goal_m = support(t, state).reference_m + state[kCopShift];
-        state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
-        state[kHeightFrom] = e.height_m;
-        next(Phase::settle);
-        state[kSettleFrom] = e.capture_m;
-        const Support both = support(t, state);
-        state[kSettleFrom] = std::clamp(e.capture_m, both.back_m, both.front_m);
-        state[kCopShift] = goal_m - state[kSettleFrom];
-        return;
-      }
+      return touch_down(t, e, state);
     case Phase::settle: {
       // Another step when ξ has left both soles' range; else the rear foot closes beside the one
       // the CoM has moved over, once ξ is within that one's sole.
@@ -474,6 +482,8 @@ void Balance::tick(const SensorReadings& r, std::span<double> state,
       estimate_com(biped_, r, static_cast<int>(state[kStance])).com_velocity_mps.x();
   const double gain = period_s_ / (p_.rate_filter_s + period_s_);
   state[kComRate] += gain * (raw_mps - state[kComRate]);
+  // ξ̇: ξ's difference over the tick through the same low-pass (in the plan frame, continuous
+  // across a change of stance foot).
   const Estimate before = estimate(r, state);
   if (r.time_s > state[kStart])
     state[kCaptureRate] +=
