@@ -38,7 +38,7 @@ struct Parameters {
   double step_lookahead_s = -1.0, sag_time_s = -1.0;
 };
 
-// The controller's memory (SimState::z): these slots, then three blocks of one per servo.
+// The controller's memory (SimState::z): these slots, then four blocks of one per servo.
 enum Slot {
   kStart, kPhase, kPhaseStart, kStance, kAnkle0, kAnkle1, kStepZmp, kSwingFrom, kLanding,
   kBlendStart, kBlendTime, kStartCom, kCopShift, kComRate, kSunk, kHeightFrom, kCaptureLast,
@@ -414,7 +414,6 @@ BipedPoseGoal Balance::goal(double t_s, const Estimate& e, std::span<const doubl
   if (phase == Phase::stand)
     g.pitch_rad = std::clamp(p_.hip_gain_radpm * (cop.wanted_m - cop.cop_m), -p_.max_pitch_rad,
                              p_.max_pitch_rad);
-  // The CoM's height: after a touchdown from where the step left it back to z_c by the quintic.
   g.com_m = Vec2(cop.reference_m + state[kCopShift] - stance_m, height_m(t_s, state));
   g.other_ankle_m = Vec2(state[kAnkle0 + other] - stance_m, 0.0);
   if (phase != Phase::step && phase != Phase::close) return g;
