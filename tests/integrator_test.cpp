@@ -215,67 +215,6 @@ TEST(Rosenbrock2, ErrorEstimateTracksTheTrueErrorOfAStiffTransient) {
   }
 }
 
-TEST(Rosenbrock2, RefinedEstimateIsTheEstimateFilteredOnceMore) {
-  // For q'' = -c (q' - 1) the reduced W is 1 + γ h c on qd: refine_error divides the estimate
-  // by it (and leaves an estimate of a non-stiff component, h c << 1, as it is).
-  const double gamma = 1.0 - 1.0 / std::sqrt(2.0);
-  for (double c : {1e6, 1.0}) {
-    const double h = 1e-3;
-    VelocityRelaxation system(c);
-    SimState s(1, 0), start(1, 0);
-    FixedStepIntegrator integrator(IntegratorKind::rosenbrock2, 1, 0);
-    const ErrorControl control{1e-12, 1e-6};
-    const double estimate = integrator.step_estimated(system, s, h, control);
-    const double refined = integrator.refine_error(control, start);
-    EXPECT_NEAR(refined, estimate / (1.0 + gamma * h * c), 1e-12 * estimate) << "c " << c;
-  }
-}
-
-/// q'' = -c (q' - u(t)), u a step from 0 to 1 at a scheduled event t = 1: a light foot's servo
-/// answering its desired rate's jump at a trajectory knot (c = Kd / I), q' = 1 - e^{-c (t - 1)}.
-class RateJump final : public System {
- public:
-  explicit RateJump(double c) : c_(c) {}
-  int nq() const override { return 1; }
-  void derivatives(double t, const SimState& s, VecX& qdd, VecX&) override {
-    qdd[0] = -c_ * (s.qd[0] - (t >= 1.0 ? 1.0 : 0.0));
-  }
-  bool stiff_jacobian(double, const SimState&, StiffJacobian& j) override {
-    j.mass(0, 0) = 1.0;
-    j.tau_v(0, 0) = -c_;
-    return true;
-  }
-  double next_event_time(double after_s) const override {
-    return after_s < 1.0 ? 1.0 : std::numeric_limits<double>::infinity();
-  }
-  double exact_q(double t) const { return t - 1.0 + std::expm1(-c_ * (t - 1.0)) / c_; }
-
- private:
-  double c_;
-};
-
-TEST(Rosenbrock2, AStiffRateJumpAtAKnotCostsNoSubsteps) {
-  // c = 1e6 (a 1 µs transient, as a contact's fast mode), grid steps of 3 ms, rtol 1e-4, atol
-  // 1e-5. The step across the transient is right (L-stable, R(∞) = 0: q' lands on 1), but the
-  // filtered estimate of the first step after the knot still says ~1 / (γ h c) of the jump,
-  // above the tolerance. Refined before it rejects (Hairer & Wanner IV.8) it passes: 500 grid
-  // steps and the knot's split, where the estimate alone took 644 steps (6 rejected), as exact.
-  RateJump system(1e6);
-  SimState s(1, 0);
-  SimOptions o;
-  o.integrator = IntegratorKind::rosenbrock2;
-  o.dt_s = 3e-3;
-  o.duration_s = 1.5;
-  o.output_rate_hz = 1000.0;
-  o.error_control = ErrorControl{1e-4, 1e-5};
-  const SimResult r = simulate(system, s, o, {});
-  ASSERT_TRUE(r.completed) << r.message;
-  EXPECT_LE(r.work.steps, 502);
-  EXPECT_EQ(r.work.rejected_steps, 0);
-  EXPECT_NEAR(s.q[0], system.exact_q(1.5), 1e-12);
-  EXPECT_NEAR(s.qd[0], 1.0, 1e-12);
-}
-
 /// q'' = u(t), u a step from 0 to 1 at a scheduled event t = 1 (right-continuous, as a servo's
 /// desired rate at a trajectory knot): q = (t - 1)² / 2 after it.
 class KnotForcing final : public System {

@@ -347,15 +347,6 @@ double FixedStepIntegrator::error_norm(const ErrorControl& control, const SimSta
   return error;
 }
 
-double FixedStepIntegrator::refine_error(const ErrorControl& control, const SimState& start) {
-  const double g = kRos2Gamma * last_length_s_;
-  v2_ = error_q_;
-  a2_ = error_v_;
-  zd2_ = error_z_;
-  solve_stage(g, v2_, a2_, zd2_, error_q_, error_v_, error_z_);
-  return error_norm(control, start);
-}
-
 void FixedStepIntegrator::dense_state(const SimState& start, double t, SimState& out) const {
   const double h = last_length_s_;
   const double theta = h > 0.0 ? (t - last_start_s_) / h : 0.0;

@@ -92,15 +92,6 @@ class FixedStepIntegrator {
   bool last_step_was(double start_s, double h) const {
     return last_start_s_ == start_s && last_length_s_ == h;
   }
-  /// rosenbrock2, right after step_estimated from `start`: the error estimate filtered by W⁻¹
-  /// once more, and its norm as step_estimated's. The estimate's filter (Shampine's) leaves a
-  /// stiff component that is out of equilibrium at the step's start (after a discontinuity of
-  /// the right-hand side: a trajectory knot's rate jump, a touchdown) overestimated by about
-  /// 1 / |γ h λ|; the second filter removes that where the L-stable step itself is right, and
-  /// leaves the non-stiff components as they are. Hairer & Wanner, Solving ODEs II, IV.8
-  /// (RADAU5's estimate, taken at the first step and after a rejection), with W's linearisation
-  /// in place of the extra evaluation of f. No evaluation of the system, one solve.
-  double refine_error(const ErrorControl& control, const SimState& start);
   /// rosenbrock2, after step_estimated: the error estimate's coordinates part, the step's end
   /// less its embedded solution (the filtered estimate, as the error norm reads it).
   const VecX& error_q() const { return error_q_; }

@@ -285,9 +285,7 @@ class FixedStepper {
     integrator_.renew_linearisation();
     const double t_begin = state.time_s;
     while (true) {
-      const int violated = keeper_.apply_violated(state);
-      events += violated;
-      if (violated > 0) after_discontinuity_ = true;
+      events += keeper_.apply_violated(state);
       const double t_event = system_.next_event_time(state.time_s);
       const double t_stop = std::min(t_target, t_event);
       const bool whole_step = t_stop == t_target && state.time_s == t_begin;
@@ -302,7 +300,6 @@ class FixedStepper {
           sampler_.piece(system_, integrator_, start_, state, tau, false);
           if (steps_) steps_(state);
           keeper_.apply(guard, direction, state);
-          after_discontinuity_ = true;
           if (++events > options_.max_events_per_step)
             return fmt::format("more than {} contact events within one step at t = {:.9g} s "
                                "(events pile up: a Zeno run)",
@@ -325,7 +322,6 @@ class FixedStepper {
       }
       if (t_stop == t_event) {
         keeper_.scheduled(t_event, state);
-        after_discontinuity_ = true;
         ++scheduled_stops_;
         continue;
       }
@@ -348,12 +344,9 @@ class FixedStepper {
     }
     double trial = std::min(h, proposal_);
     const std::uint64_t branch = system_.smooth_branch(start_.time_s, start_);
-    bool refine = after_discontinuity_;
     while (true) {
       double error = integrator_.step_estimated(system_, state, trial, control);
-      if (error > 1.0 && refine) error = integrator_.refine_error(control, start_);
       if (error <= 1.0) error = std::max(error, guard_error(state));
-      if (std::getenv("BIPEDSIM_TRACE")) std::fprintf(stderr, "T %.9f %.3e %.4f %d\n", start_.time_s, trial, error, refine ? 1 : 0);
       if (trial > kKinkStep_s && system_.smooth_branch(state.time_s, state) != branch) {
         ++rejected_;  // across a kink: halved until the kink lies within a short step
         trial = std::max(0.5 * trial, kKinkStep_s);
@@ -366,7 +359,6 @@ class FixedStepper {
         // A step cut short by t_stop (an event, the grid) says nothing against the longer
         // proposal: keep it.
         proposal_ = trial >= h ? std::max(proposal_, trial * factor) : trial * factor;
-        after_discontinuity_ = false;
         if (trial >= h) {
           state.time_s = t_stop;
           return h;
@@ -375,7 +367,6 @@ class FixedStepper {
         return trial;
       }
       ++rejected_;
-      refine = true;
       trial = std::max(trial * factor, kMinSubstep_s);
       if (trial > h) trial = h;
       copy_state(start_, state);
@@ -527,9 +518,6 @@ class FixedStepper {
   // starts the controller afresh, so with error control it agrees with the uninterrupted run to
   // the tolerance, not to the bit (without error control it is bit for bit).
   double proposal_ = 0.0;
-  // The next step starts at a discontinuity of the right-hand side (the run's start, an event,
-  // a scheduled time): its error estimate is refined before it rejects (refine_error).
-  bool after_discontinuity_ = true;
   long long rejected_ = 0, locate_steps_ = 0, scheduled_stops_ = 0;
 };
 
