@@ -7,7 +7,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 echo "== installed ($SECONDS s)"
+# Line tables only (-g1): a sanitizer's report still names file:line, and the tree compiles in
+# about two thirds of the time of -g's (robot_system.cpp: 17 s against 26 s).
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBIPEDSIM_SANITIZE=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DBIPEDSIM_WERROR=ON -DBIPEDSIM_BUILD_BENCH=OFF -DBIPEDSIM_PYTHON=OFF
 bash scripts/build.sh build -DCMAKE_BUILD_TYPE=Release -DBIPEDSIM_WERROR=ON
 CC=clang CXX=clang++ BUILD_TARGET=fuzz_targets bash scripts/build.sh build-fuzz \
