@@ -264,7 +264,7 @@ void register_passive_command(CLI::App& app, std::function<void(std::function<in
                   "The stance phase's integrator, as a scenario's integrator section (YAML; a\n"
                   "bare name is its type): '{type: rk4, dt_s: 2e-3}', '{type: cvode, rtol: 1e-10,\n"
                   "atol: 1e-12}', '{type: rosenbrock2, dt_s: 0.01, rtol: 1e-6, atol: 1e-9}';\n"
-                  "dt_s in the model's seconds. Default: rigid, rk4 at 2e-3 sqrt(l/g); compliant,\n"
+                  "dt_s in the model's seconds. Default: rigid, rk4 at 1e-2 sqrt(l/g); compliant,\n"
                   "cvode rtol 1e-10, atol 1e-12")
       ->type_name("YAML");
   sub->add_option("--stiffness", args->options.compliant.stiffness_mg_per_l,

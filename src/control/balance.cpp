@@ -75,6 +75,9 @@ class Balance final : public Controller {
 
  private:
   Estimate estimate(const SensorReadings& r, std::span<const double> state) const;
+  /// The same from the stance foot's CoM estimate `at` (estimate_com for state's stance foot).
+  Estimate estimate(const BipedComEstimate& at, const SensorReadings& r,
+                    std::span<const double> state) const;
   void update_phase(const SensorReadings& r, const Estimate& e, std::span<double> state) const;
   void begin_step(const SensorReadings& r, const Estimate& e, std::span<double> state) const;
   void enter(Phase phase, double t_s, std::span<double> state) const;
@@ -211,8 +214,12 @@ void Balance::start(const SensorReadings& r, std::span<double> state) const {
 }
 
 Estimate Balance::estimate(const SensorReadings& r, std::span<const double> state) const {
+  return estimate(estimate_com(biped_, r, static_cast<int>(state[kStance])), r, state);
+}
+
+Estimate Balance::estimate(const BipedComEstimate& at, const SensorReadings& r,
+                           std::span<const double> state) const {
   const int s = static_cast<int>(state[kStance]);
-  const BipedComEstimate at = estimate_com(biped_, r, s);
   Estimate e;
   e.com_m = state[kAnkle0 + s] + at.com_m.x();
   e.rate_mps = state[kComRate];
@@ -477,18 +484,18 @@ void Balance::tick(const SensorReadings& r, std::span<double> state,
                    ControllerCommand& command) const {
   // The CoM's rate through a first-order low-pass of time constant rate_filter_s: the joints'
   // rates ring for a few ms at every touchdown of the stiff ground.
-  const double raw_mps =
-      estimate_com(biped_, r, static_cast<int>(state[kStance])).com_velocity_mps.x();
+  const BipedComEstimate at = estimate_com(biped_, r, static_cast<int>(state[kStance]));
   const double gain = period_s_ / (p_.rate_filter_s + period_s_);
-  state[kComRate] += gain * (raw_mps - state[kComRate]);
+  state[kComRate] += gain * (at.com_velocity_mps.x() - state[kComRate]);
   // ξ̇: ξ's difference over the tick through the same low-pass (in the plan frame, continuous
   // across a change of stance foot).
-  const Estimate before = estimate(r, state);
+  Estimate before = estimate(at, r, state);
   if (r.time_s > state[kStart])
     state[kCaptureRate] +=
         gain * ((before.capture_m - state[kCaptureLast]) / period_s_ - state[kCaptureRate]);
   state[kCaptureLast] = before.capture_m;
-  update_phase(r, estimate(r, state), state);
+  before.capture_rate_mps = state[kCaptureRate];
+  update_phase(r, before, state);
   const Estimate e = estimate(r, state);  // in the frame of the phase's stance foot
   // The CoP shift integrates the sensed CoP's error: u̇ = (p_sensed − p) / cop_time_s.
   if (!std::isnan(e.cop_m)) {
