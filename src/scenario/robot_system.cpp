@@ -335,17 +335,24 @@ RobotOutputs RobotSystem::make_outputs() const {
   out.desired_rate_radps.assign(n, 0.0);
   out.torque_Nm.assign(n, 0.0);
   out.contact = ContactOutput(contact_.layout());
+  out.point_x_m.assign(contact_.layout().points.size(), 0.0);
   return out;
 }
 
 void RobotSystem::evaluate(double t, const SimState& state, RobotOutputs& out) {
   const Model& model = *setup_.model;
-  VecX zdot_scratch = VecX::Zero(nz());  // logging only, not the step loop
-  std::span<double> zd(zdot_scratch.data(), zdot_scratch.size());
+  evaluate_zdot_.resize(nz());  // logging only: what the servos' and the ground's laws return
+  evaluate_zdot_.setZero();
+  std::span<double> zd(evaluate_zdot_.data(), evaluate_zdot_.size());
   servo_torques(t, state, zd, &out);
   kinematics_at(state);
-  if (setup_.ground) contact_.forces(data_, state, zdot_scratch, out.contact);
+  if (setup_.ground) contact_.forces(data_, state, evaluate_zdot_, out.contact);
+  const auto& points = contact_.layout().points;
+  out.point_x_m.resize(points.size());
+  for (size_t p = 0; p < points.size(); ++p)
+    out.point_x_m[p] = point_position(data_, points[p].at.link, points[p].at.position_m).x();
   out.com_m = center_of_mass(model, data_);
+  out.com_rate_mps = center_of_mass_velocity(model, data_);
   out.kinetic_J = kinetic_energy(model, data_);
   out.potential_J = potential_energy(model, data_);
   out.cop_x_m = cop_x_m(out.contact);

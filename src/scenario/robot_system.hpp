@@ -62,7 +62,9 @@ struct RobotSetup {
 struct RobotOutputs {
   std::vector<double> desired_rad, desired_rate_radps, torque_Nm;  ///< per servo
   ContactOutput contact;
+  std::vector<double> point_x_m;  ///< per contact point: its world x (in contact or not)
   Vec2 com_m = Vec2::Zero();
+  Vec2 com_rate_mps = Vec2::Zero();
   double cop_x_m = 0.0;      ///< centre of pressure along x (NaN when nothing pushes)
   double kinetic_J = 0.0, potential_J = 0.0;
 };
@@ -194,6 +196,7 @@ class RobotSystem final : public System {
   std::vector<FootReading> feet_;
   ControllerCommand command_;
   VecX zdot_scratch_;
+  VecX evaluate_zdot_;  // evaluate()'s ż, which only the log reads
   // data_'s placements and velocities are those of this q, qd (when valid): see kinematics_at.
   VecX kinematics_q_, kinematics_qd_;
   bool kinematics_valid_ = false;

@@ -127,8 +127,7 @@ WalkMonitor::WalkMonitor(const RobotSystem& system, const WalkSchedule& schedule
       last_touchdown_x_(system.contact_layout().feet.size(),
                         std::numeric_limits<double>::quiet_NaN()),
       last_sample_t_(-std::numeric_limits<double>::infinity()),
-      legs_(biped_.legs.size()),
-      data_(*system.setup().model) {
+      legs_(biped_.legs.size()) {
   const auto& servos = system.setup().servos;
   for (std::size_t i = 0; i < servos.size(); ++i) {
     figures_.joints.push_back(servos[i].joint);
@@ -272,15 +271,11 @@ void WalkMonitor::sample_margins(const SimState& state, const RobotOutputs& out,
                                  double interval_s) {
   const ContactLayout& layout = system_.contact_layout();
   const ContactStateLayout& cs = system_.contact_state();
-  const Model& model = *system_.setup().model;
-  forward_kinematics(model, state.q, state.qd, data_);
   double lower = std::numeric_limits<double>::infinity(), upper = -lower;
   for (std::size_t p = 0; p < layout.points.size(); ++p) {
     if (!state.mode[cs.in_contact(static_cast<int>(p))]) continue;
-    const auto& at = layout.points[p].at;
-    const double x = point_position(data_, at.link, at.position_m).x();
-    lower = std::min(lower, x);
-    upper = std::max(upper, x);
+    lower = std::min(lower, out.point_x_m[p]);
+    upper = std::max(upper, out.point_x_m[p]);
   }
   if (lower > upper) return;  // no foot down
   auto keep_least = [](double& minimum, double value) {
@@ -291,10 +286,9 @@ void WalkMonitor::sample_margins(const SimState& state, const RobotOutputs& out,
     keep_least(figures_.cop_margin_min_m, margin);
     if (margin < kCopEdge_m) figures_.cop_at_edge_s += interval_s;
   }
-  const Vec2 com = center_of_mass(model, data_);
-  const Vec2 com_rate = center_of_mass_velocity(model, data_);
-  const double xi = capture_point_m({com.x(), com_rate.x()},
-                                    lipm_time_constant_s(com.y(), model.gravity_mps2()));
+  const double gravity_mps2 = system_.setup().model->gravity_mps2();
+  const double xi = capture_point_m({out.com_m.x(), out.com_rate_mps.x()},
+                                    lipm_time_constant_s(out.com_m.y(), gravity_mps2));
   keep_least(figures_.capture_point_margin_min_m, interval_margin_m(xi, lower, upper));
 }
 

@@ -185,7 +185,6 @@ class WalkMonitor {
   std::vector<double> last_power_W_;   ///< per servo, |τ ω| at the last step's end in the walk
   double last_step_t_ = 0.0;
   bool work_started_ = false;
-  DynamicsData data_;                  ///< the samples' kinematics (CoM velocity, contact points)
 };
 
 }  // namespace bipedsim
