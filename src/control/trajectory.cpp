@@ -143,6 +143,12 @@ Trajectory Trajectory::from_columns(std::vector<std::string> joints, std::vector
   trajectory.time_s_ = std::move(time_s);
   trajectory.angles_rad_ = std::move(angles_rad);
   trajectory.interpolation_ = interpolation;
+  trajectory.secant_.reserve(trajectory.angles_rad_.size());
+  for (const auto& y : trajectory.angles_rad_) {
+    std::vector<double>& secant = trajectory.secant_.emplace_back(y.size() - 1);
+    for (std::size_t i = 0; i + 1 < y.size(); ++i)
+      secant[i] = (y[i + 1] - y[i]) / (trajectory.time_s_[i + 1] - trajectory.time_s_[i]);
+  }
   if (interpolation == Interpolation::cubic_spline) {
     trajectory.second_derivative_.reserve(trajectory.angles_rad_.size());
     for (const auto& column : trajectory.angles_rad_) {
@@ -171,9 +177,16 @@ void Trajectory::check_column(int column) const {
 }
 
 std::size_t Trajectory::segment(double t) const {
-  // First knot after t; t >= start and t < end, so it is neither the first nor past the last.
-  const auto after = std::upper_bound(time_s_.begin(), time_s_.end(), t);
-  return static_cast<std::size_t>(after - time_s_.begin()) - 1;
+  // The last knot at or before t (t >= start and t < end: neither past the last segment): a
+  // binary search whose step is a conditional move, not a branch the predictor keeps missing.
+  const double* base = time_s_.data();
+  std::size_t length = time_s_.size();
+  while (length > 1) {
+    const std::size_t half = length / 2;
+    base = base[half] <= t ? base + half : base;
+    length -= half;
+  }
+  return static_cast<std::size_t>(base - time_s_.data());
 }
 
 TrajectorySample Trajectory::sample_segment(std::size_t c, std::size_t i, double t) const {
@@ -181,7 +194,7 @@ TrajectorySample Trajectory::sample_segment(std::size_t c, std::size_t i, double
   const double t0 = time_s_[i];
   const double t1 = time_s_[i + 1];
   const double h = t1 - t0;
-  const double secant = (y[i + 1] - y[i]) / h;
+  const double secant = secant_[c][i];
   if (interpolation_ == Interpolation::linear) {
     return {y[i] + secant * (t - t0), secant};
   }

@@ -99,6 +99,8 @@ class Trajectory {
   std::vector<std::string> joints_;
   std::vector<double> time_s_;
   std::vector<std::vector<double>> angles_rad_;
+  /// Per column, each segment's slope (y_{i+1} - y_i) / (t_{i+1} - t_i).
+  std::vector<std::vector<double>> secant_;
   /// Spline only: second derivative at each knot, per column (empty for linear).
   std::vector<std::vector<double>> second_derivative_;
   Interpolation interpolation_ = Interpolation::linear;
