@@ -65,9 +65,10 @@ await runChecks('Browser.Tune', async () => {
     await screenshot(page, args, 'tune_servo');
     check(true, 'the servo screenshot is not blank');
 
-    // Auto-tune with a small budget; every progress shown is recorded by the page's observer.
+    // Auto-tune with a budget that outlasts a few of the page's 150 ms polls (60 simulations:
+    // ~0.5 s here); every progress shown is recorded by the page's observer.
     await page.getByRole('spinbutton', { name: 'max overshoot (%)' }).fill('2');
-    await page.getByRole('spinbutton', { name: 'max evaluations' }).fill('15');
+    await page.getByRole('spinbutton', { name: 'max evaluations' }).fill('60');
     await page.evaluate(() => {
       window.progressSeen = [];
       new MutationObserver(() => window.progressSeen.push([
