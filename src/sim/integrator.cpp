@@ -41,13 +41,15 @@ void SparseEntries::reserve(Eigen::Index rows_count, Eigen::Index cols_count) {
 void SparseEntries::gather(const MatX& m, int column_offset) {
   const double* data = m.data();
   std::size_t k = count;
+  // Every entry is written and only a nonzero one kept (k advances): no branch to mispredict on
+  // the pattern. reserve() made room for all of them.
   for (int c = 0; c < static_cast<int>(m.cols()); ++c, data += m.rows())
-    for (int r = 0; r < static_cast<int>(m.rows()); ++r)
-      if (data[r] != 0.0) {
-        rows[k] = r;
-        cols[k] = c + column_offset;
-        values[k++] = data[r];
-      }
+    for (int r = 0; r < static_cast<int>(m.rows()); ++r) {
+      rows[k] = r;
+      cols[k] = c + column_offset;
+      values[k] = data[r];
+      k += data[r] != 0.0 ? 1 : 0;
+    }
   count = k;
 }
 
@@ -240,11 +242,16 @@ void FixedStepIntegrator::prepare_reduction() {
   // point's a few coordinates, so a dense product would spend most of its time on zeros.
   stiffness2_ = j.tau_q;
   stiffness3_.setZero();
+  const int n = static_cast<int>(nq), rates = static_cast<int>(j.zdot_v.rows());
+  double* s2 = stiffness2_.data();
+  double* s3 = stiffness3_.data();
   for (std::size_t e = 0; e < integral_forces_.count; ++e) {
     const int row = integral_forces_.rows[e], k = integral_forces_.cols[e];
     const double gain = integral_forces_.values[e];
-    stiffness2_.row(row) += gain * j.zdot_v.row(k);
-    stiffness3_.row(row) += gain * j.zdot_q.row(k);
+    for (int c = 0; c < n; ++c) {  // row `row` += gain * row k of Zv (of Zq), column-major
+      s2[c * n + row] += gain * j.zdot_v.data()[c * rates + k];
+      s3[c * n + row] += gain * j.zdot_q.data()[c * rates + k];
+    }
   }
   // Cholesky reads one triangle: only for a matrix symmetric to round-off (the mass matrix plus
   // the servos' and the ground's gains are), and only where it succeeds (positive definite).

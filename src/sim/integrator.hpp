@@ -61,7 +61,8 @@ struct SparseEntries {
   void reserve(Eigen::Index rows_count, Eigen::Index cols_count);
   void clear() { count = 0; }
   /// Adds the nonzero entries of m, its columns shifted right by column_offset (so that blocks
-  /// side by side, [A | B], are two calls).
+  /// side by side, [A | B], are two calls). The entries held and all of m's must fit the room
+  /// reserve() made.
   void gather(const MatX& m, int column_offset);
   /// y += a S x.
   void multiply_add(double a, const VecX& x, VecX& y) const;
