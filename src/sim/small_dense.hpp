@@ -7,6 +7,11 @@
 // gives the same bits.
 #include <cmath>
 
+// Every loop unrolled whole when N fixes its bounds: a triangular loop's varying trip counts
+// otherwise end in a mispredicted branch each (the solves' critical path is short enough for
+// that to be most of their time).
+#define BIPEDSIM_UNROLL _Pragma("GCC unroll 16")
+
 namespace bipedsim::small_dense {
 
 template <int N>
@@ -19,14 +24,18 @@ constexpr int size_of(int n) {
 template <int N>
 bool cholesky_in_place(double* m, int n_runtime) {
   const int n = size_of<N>(n_runtime);  // L(i, k) is m[k n + i]
+  BIPEDSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     double d = m[j * n + j];
+    BIPEDSIM_UNROLL
     for (int k = 0; k < j; ++k) d -= m[k * n + j] * m[k * n + j];
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
     m[j * n + j] = d;
+    BIPEDSIM_UNROLL
     for (int i = j + 1; i < n; ++i) {
       double sum = m[j * n + i];
+      BIPEDSIM_UNROLL
       for (int k = 0; k < j; ++k) sum -= m[k * n + i] * m[k * n + j];
       m[j * n + i] = sum / d;
     }
@@ -38,13 +47,17 @@ bool cholesky_in_place(double* m, int n_runtime) {
 template <int N>
 void cholesky_solve(const double* l, double* x, int n_runtime) {
   const int n = size_of<N>(n_runtime);
+  BIPEDSIM_UNROLL
   for (int i = 0; i < n; ++i) {  // L y = b
     double sum = x[i];
+    BIPEDSIM_UNROLL
     for (int k = 0; k < i; ++k) sum -= l[k * n + i] * x[k];
     x[i] = sum / l[i * n + i];
   }
+  BIPEDSIM_UNROLL
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ x = y
     double sum = x[i];
+    BIPEDSIM_UNROLL
     for (int k = i + 1; k < n; ++k) sum -= l[i * n + k] * x[k];
     x[i] = sum / l[i * n + i];
   }
@@ -54,9 +67,12 @@ void cholesky_solve(const double* l, double* x, int n_runtime) {
 template <int N>
 void multiply(const double* a, int columns_per_row, const double* x, double* y, int n_runtime) {
   const int n = size_of<N>(n_runtime);
+  BIPEDSIM_UNROLL
   for (int r = 0; r < n; ++r) y[r] = 0.0;
+  BIPEDSIM_UNROLL
   for (int c = 0; c < columns_per_row * n; ++c) {
     const double xc = x[c];
+    BIPEDSIM_UNROLL
     for (int r = 0; r < n; ++r) y[r] += a[c * n + r] * xc;
   }
 }
@@ -91,3 +107,5 @@ inline Kernels kernels_for(int n) {
 }
 
 }  // namespace bipedsim::small_dense
+
+#undef BIPEDSIM_UNROLL
