@@ -1,96 +1,24 @@
 #include "io/background_csv.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
 namespace bipedsim {
 
+// The thread touches writer_ only for a block handed over, after the header is written here.
 BackgroundCsvWriter::BackgroundCsvWriter(std::filesystem::path path,
                                          const std::vector<std::string>& header)
-    : writer_(std::move(path)), columns_(header.size()) {
-  if (columns_ == 0) throw std::invalid_argument("a CSV log needs at least one column");
+    : writer_(std::move(path)),
+      rows_(std::max<std::size_t>(header.size(), 1),
+            [this](std::span<const double> values) { writer_.row(values); }) {
+  if (header.empty()) throw std::invalid_argument("a CSV log needs at least one column");
   writer_.header(header);
-  filling_.reserve(kRowsPerBlock * columns_);
-  thread_ = std::thread([this] { work(); });
-}
-
-BackgroundCsvWriter::~BackgroundCsvWriter() {
-  try {
-    if (!filling_.empty()) hand_over();  // a half run keeps every row it has, partial
-  } catch (...) {
-    // The thread failed already: what it wrote stays, partial.
-  }
-  stop();
-}
-
-void BackgroundCsvWriter::row(std::span<const double> values) {
-  if (values.size() != columns_)
-    throw std::invalid_argument("CSV row has the wrong number of columns");
-  filling_.insert(filling_.end(), values.begin(), values.end());
-  if (filling_.size() >= kRowsPerBlock * columns_) hand_over();
 }
 
 void BackgroundCsvWriter::commit() {
-  if (!filling_.empty()) hand_over();
-  stop();
-  rethrow_error();
+  rows_.finish();
   writer_.commit();
-}
-
-// Queues the caller's block and takes a spare one (or a new one) to fill next.
-void BackgroundCsvWriter::hand_over() {
-  std::unique_lock lock(mutex_);
-  changed_.wait(lock, [this] { return full_.size() < kBlocksWaiting || error_; });
-  rethrow_error();
-  full_.push_back(std::move(filling_));
-  if (spare_.empty()) {
-    filling_ = std::vector<double>();
-    filling_.reserve(kRowsPerBlock * columns_);
-  } else {
-    filling_ = std::move(spare_.back());
-    spare_.pop_back();
-  }
-  filling_.clear();
-  changed_.notify_all();
-}
-
-void BackgroundCsvWriter::stop() {
-  if (!thread_.joinable()) return;
-  {
-    std::lock_guard lock(mutex_);
-    closing_ = true;
-  }
-  changed_.notify_all();
-  thread_.join();
-}
-
-// The thread: formats and writes the waiting blocks in order until closed and drained. After an
-// error it writes nothing more; the error waits for the caller.
-void BackgroundCsvWriter::work() {
-  std::unique_lock lock(mutex_);
-  while (true) {
-    changed_.wait(lock, [this] { return !full_.empty() || closing_; });
-    if (full_.empty()) return;
-    std::vector<double> block = std::move(full_.front());
-    full_.erase(full_.begin());
-    const bool failed = static_cast<bool>(error_);
-    lock.unlock();
-    std::exception_ptr error;
-    if (!failed) try {
-        for (std::size_t start = 0; start < block.size(); start += columns_)
-          writer_.row(std::span<const double>(block.data() + start, columns_));
-      } catch (...) {
-        error = std::current_exception();
-      }
-    lock.lock();
-    if (error) error_ = error;
-    spare_.push_back(std::move(block));
-    changed_.notify_all();
-  }
-}
-
-void BackgroundCsvWriter::rethrow_error() {
-  if (error_) std::rethrow_exception(error_);
 }
 
 }  // namespace bipedsim

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "dynamics/dynamics.hpp"
-#include "io/background_csv.hpp"
+#include "io/background_rows.hpp"
 #include "io/csv.hpp"
 #include "io/json.hpp"
 
@@ -464,6 +464,49 @@ void prepare_output_folder(const std::filesystem::path& output_dir, RunFiles fil
   if (files.summary) run.summary_path = output_dir / "summary.json";
 }
 
+// What the simulation loop hands to the samples' thread, one row of numbers each, in order:
+// [kind, time, q, qd, z, mode, guard, direction] (guard and direction for an event only). Every
+// entry is a double: q, qd, z as they are, the modes' small integers exactly.
+class SimRecords {
+ public:
+  enum Kind { kSample = 0, kEvent = 1, kStep = 2 };
+  SimRecords(int nq, int nz, int nmode)
+      : nq_(nq), nz_(nz), nmode_(nmode), row_(static_cast<std::size_t>(4 + 2 * nq + nz + nmode)) {}
+  std::size_t size() const { return row_.size(); }
+
+  std::span<const double> pack(Kind kind, const SimState& s, int guard = -1, int direction = 0) {
+    std::size_t k = 0;
+    row_[k++] = kind;
+    row_[k++] = s.time_s;
+    for (int i = 0; i < nq_; ++i) row_[k++] = s.q[i];
+    for (int i = 0; i < nq_; ++i) row_[k++] = s.qd[i];
+    for (int i = 0; i < nz_; ++i) row_[k++] = s.z[i];
+    for (int i = 0; i < nmode_; ++i) row_[k++] = s.mode[static_cast<std::size_t>(i)];
+    row_[k++] = guard;
+    row_[k] = direction;
+    return row_;
+  }
+
+  /// The kind of row r; s (sized as the system's states) becomes its state; guard, direction.
+  Kind unpack(std::span<const double> r, SimState& s, int& guard, int& direction) const {
+    std::size_t k = 0;
+    const auto kind = static_cast<Kind>(static_cast<int>(r[k++]));
+    s.time_s = r[k++];
+    for (int i = 0; i < nq_; ++i) s.q[i] = r[k++];
+    for (int i = 0; i < nq_; ++i) s.qd[i] = r[k++];
+    for (int i = 0; i < nz_; ++i) s.z[i] = r[k++];
+    for (int i = 0; i < nmode_; ++i)
+      s.mode[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(r[k++]);
+    guard = static_cast<int>(r[k++]);
+    direction = static_cast<int>(r[k]);
+    return kind;
+  }
+
+ private:
+  int nq_, nz_, nmode_;
+  std::vector<double> row_;
+};
+
 }  // namespace
 
 std::string fall_reason(const FallCriteria& fall, const SimState& s) {
@@ -537,29 +580,55 @@ RunResult run_scenario(const Scenario& scenario, const std::filesystem::path& ou
       static_cast<int>(state.mode.size()) != system.nmode())
     state = system.initial_state(scenario.initial.time_s, scenario.initial.q, scenario.initial.qd);
 
-  const std::vector<std::string> columns = log_columns(system);
-  std::optional<BackgroundCsvWriter> csv;
-  if (files.log) csv.emplace(run.log_path, columns);
+  // Each sample's outputs, the statistics and the log's rows are worked out on a thread of its
+  // own (BackgroundRows), in the loop's order, on a system of their own: the loop hands over
+  // the states of the samples, the events and the steps, and goes on.
+  RobotSystem sampled(scenario.setup);
+  const std::vector<std::string> columns = log_columns(sampled);
+  std::optional<CsvWriter> csv;
+  if (files.log) {
+    csv.emplace(run.log_path);
+    csv->header(columns);
+  }
   std::vector<double> row(columns.size());
-  RobotOutputs out = system.make_outputs();
-  RunStatistics statistics(system, scenario.fall, run);
+  RobotOutputs out = sampled.make_outputs();
+  RunStatistics statistics(sampled, scenario.fall, run);
+  std::vector<double> step_torques_Nm(scenario.setup.servos.size());
+  SimRecords records(system.nq(), system.nz(), system.nmode());
+  SimState unpacked = state;
+  BackgroundRows sample_thread(records.size(), [&](std::span<const double> r) {
+    int guard = -1, direction = 0;
+    switch (records.unpack(r, unpacked, guard, direction)) {
+      case SimRecords::kSample:
+        sampled.evaluate(unpacked.time_s, unpacked, out);
+        log_row(sampled, unpacked, out, row);
+        if (csv) csv->row(row);
+        statistics.on_sample(unpacked, out);
+        return;
+      case SimRecords::kEvent:
+        statistics.on_event(GuardEvent{unpacked.time_s, guard, direction}, unpacked);
+        return;
+      case SimRecords::kStep:
+        sampled.servo_torques_Nm(unpacked.time_s, unpacked, step_torques_Nm);
+        statistics.on_step(unpacked, step_torques_Nm);
+        return;
+    }
+  });
   bool stop_at_fall = false;  // set by the sample that met the fall criteria, when they stop
   auto sink = [&](const SimState& s) {
-    system.evaluate(s.time_s, s, out);
-    log_row(system, s, out, row);
-    if (csv) csv->row(row);
-    statistics.on_sample(s, out);
-    stop_at_fall = scenario.fall.stop && run.fell;
+    sample_thread.row(records.pack(SimRecords::kSample, s));
+    stop_at_fall = stop_at_fall || (scenario.fall.stop && !fall_reason(scenario.fall, s).empty());
   };
-  auto on_event = [&](const GuardEvent& e, const SimState& s) { statistics.on_event(e, s); };
-  std::vector<double> step_torques_Nm(scenario.setup.servos.size());
+  auto on_event = [&](const GuardEvent& e, const SimState& s) {
+    sample_thread.row(records.pack(SimRecords::kEvent, s, e.guard, e.direction));
+  };
   auto on_step = [&](const SimState& s) {
-    system.servo_torques_Nm(s.time_s, s, step_torques_Nm);
-    statistics.on_step(s, step_torques_Nm);
+    sample_thread.row(records.pack(SimRecords::kStep, s));
   };
 
   run.sim = simulate(system, state, scenario.options, sink, on_event,
                      StopRequest{interrupt, &stop_at_fall}, on_step);
+  sample_thread.finish();
   if (run.sim.stopped) {
     run.stopped_at_fall = true;
     run.sim.message = fall_message(run);
