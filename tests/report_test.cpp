@@ -14,13 +14,15 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <span>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "model/model.hpp"
 #include "report/animation.hpp"
-#include "io/background_csv.hpp"
+#include "io/background_rows.hpp"
 #include "io/csv.hpp"
 #include "io/external_tool.hpp"
 #include "report/figures.hpp"
@@ -551,14 +553,17 @@ TEST(Csv, ReadsBackWhatTheWriterWroteAndNamesTheBadLine) {
   }
 }
 
-TEST(Csv, TheBackgroundWriterWritesTheSameBytesAndKeepsAHalfRunPartial) {
-  // 1,000 rows cross three of its 256-row blocks and end inside a fourth: the file is the one
-  // CsvWriter writes, byte for byte. Without commit() it stays under its partial name.
-  const fs::path dir = temp_dir("background_csv");
+TEST(Csv, BackgroundRowsWriteTheSameBytesInOrderAndKeepAHalfRunPartial) {
+  // 1,000 rows cross three of its 256-row blocks and end inside a fourth: a CsvWriter fed by the
+  // thread writes the file the caller's CsvWriter does, byte for byte (the rows in order). A
+  // half run: without finish() and commit() every row given is written, under the partial name.
+  const fs::path dir = temp_dir("background_rows");
   const std::vector<std::string> header{"time_s", "a", "b"};
   {
     CsvWriter plain(dir / "plain.csv");
-    BackgroundCsvWriter background(dir / "background.csv", header);
+    CsvWriter fed(dir / "background.csv");
+    fed.header(header);
+    BackgroundRows background(header.size(), [&](std::span<const double> r) { fed.row(r); });
     plain.header(header);
     for (int r = 0; r < 1000; ++r) {
       const std::vector<double> row{r * 1e-3, std::sin(r * 0.1) * 1e5, r % 7 ? 1.0 / r : NAN};
@@ -567,19 +572,40 @@ TEST(Csv, TheBackgroundWriterWritesTheSameBytesAndKeepsAHalfRunPartial) {
     }
     EXPECT_THROW(background.row(std::vector<double>{1.0}), std::invalid_argument);
     plain.commit();
-    background.commit();
+    background.finish();
+    fed.commit();
   }
   EXPECT_EQ(slurp(dir / "background.csv"), slurp(dir / "plain.csv"));
   EXPECT_EQ(read_csv_table(dir / "background.csv").rows(), 1000u);
   {
-    BackgroundCsvWriter unfinished(dir / "unfinished.csv", header);
+    CsvWriter fed(dir / "unfinished.csv");
+    fed.header(header);
+    BackgroundRows unfinished(header.size(), [&](std::span<const double> r) { fed.row(r); });
     for (int r = 0; r < 300; ++r) unfinished.row(std::vector<double>{r * 1.0, 0.0, 0.0});
   }
   EXPECT_FALSE(fs::exists(dir / "unfinished.csv"));
   ASSERT_TRUE(fs::exists(dir / "unfinished.csv.partial"));
   fs::rename(dir / "unfinished.csv.partial", dir / "unfinished.csv");
   EXPECT_EQ(read_csv_table(dir / "unfinished.csv").rows(), 300u);  // every row it was given
-  EXPECT_THROW(BackgroundCsvWriter(dir / "empty.csv", {}), std::invalid_argument);
+  EXPECT_THROW(BackgroundRows(0, [](std::span<const double>) {}), std::invalid_argument);
+}
+
+TEST(Csv, BackgroundRowsHandTheConsumersErrorToTheCaller) {
+  // The consumer fails at row 600 (inside the third block): it sees no row after that one, and
+  // the caller gets the error from a later row() or from finish(), not a lost one.
+  int seen = 0;
+  BackgroundRows rows(1, [&](std::span<const double> r) {
+    ++seen;
+    if (r[0] == 600.0) throw std::runtime_error("disk full at row 600");
+  });
+  try {
+    for (int r = 0; r < 5000; ++r) rows.row(std::vector<double>{static_cast<double>(r)});
+    rows.finish();
+    FAIL() << "expected the consumer's error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "disk full at row 600");
+  }
+  EXPECT_EQ(seen, 601);
 }
 
 TEST(Progress, LineShowsFractionElapsedAndRemainingTime) {
