@@ -61,15 +61,15 @@ double ankles_apart_m(const bipedsim::Model& model, const bipedsim::CsvTable& lo
   return std::abs(ankle_x("ankle_l") - ankle_x("ankle_r"));
 }
 
-// Writes the model and a 6 s stand (the hip at z_hip, all angles 0) with a push of force_N on the
-// torso, 0.25 m above its bottom, from 1.5 s for push_s; runs it; reads the log.
+// Writes the model and a stand of duration_s (the hip at z_hip, all angles 0) with a push of
+// force_N on the torso, 0.25 m above its bottom, from 1.5 s for push_s; runs it; reads the log.
 Stand stand(const std::string& name, const std::string& model_text, double force_N,
             const std::string& controller = "{type: balance}", const std::string& z_hip = "0.85",
-            double push_s = 0.2) {
+            double push_s = 0.2, const std::string& duration_s = "6") {
   const fs::path dir = bipedsim::cli_test::temp_dir("balance_test", name);
   std::ofstream(dir / "model.yaml") << model_text;
   std::ofstream(dir / "stand.yaml")
-      << "model: model.yaml\nduration_s: 6\noutput: {rate_hz: 200}\n"
+      << "model: model.yaml\nduration_s: " + duration_s + "\noutput: {rate_hz: 200}\n"
          "initial: {q: {z_hip: " + z_hip + "}}\nfall: {min_hip_height_m: 0.6, max_pitch_rad: "
          "0.5}\ncontroller: " + controller + "\n" +
              fmt::format("pushes: [{{body: torso, point_m: [0, 0.25], force_N: [{}, 0], "
@@ -116,10 +116,12 @@ void expect_held(const Stand& s, const std::string& what) {
 
 // Recovered by stepping: with stepping switched off (step_margin_m: 10 m, which ξ never leaves)
 // the same push fells it; with it, it takes a capture step (the other foot closes beside it,
-// perhaps after a second step: measured 2 to 4 liftoffs), does not fall, and ends standing at
-// 6 s: both feet down and overlapping by more than half a sole (measured 0.3-4.1 cm apart: the
-// closing foot lands where it came down), the torso upright within 0.1 rad (measured |pitch| <=
-// 0.007 rad) and at rest (hip speed < 0.02 m/s; measured <= 0.006 m/s).
+// perhaps after a second step: measured 2 to 5 liftoffs), does not fall, and ends standing at
+// 7 s (the close waits for ξ to rest on the staying sole: at 6 s the second biped was still
+// stepping after 100 N): both feet down and overlapping by more than half a sole (measured
+// 0.7-9.6 cm apart: the closing foot lands where it came down), the torso upright within 0.1 rad
+// (measured |pitch| <= 0.004 rad) and at rest (hip speed < 0.02 m/s; measured <= 0.009 m/s),
+// with and without the integrator's solve changed at round-off.
 void expect_stepped_and_stood(const std::string& name, const std::string& model, double force_N,
                               const std::string& z_hip, double push_s = 0.2) {
   const Stand held = stand(name + "_no_step", model, force_N, "{type: balance, step_margin_m: 10}",
@@ -127,7 +129,7 @@ void expect_stepped_and_stood(const std::string& name, const std::string& model,
   ASSERT_EQ(held.exit_code, 0) << name << ": " << held.err;
   EXPECT_TRUE(held.fell) << name << ": the ankles and hips alone hold it";
   EXPECT_EQ(held.liftoffs, 0) << name;
-  const Stand s = stand(name, model, force_N, "{type: balance}", z_hip, push_s);
+  const Stand s = stand(name, model, force_N, "{type: balance}", z_hip, push_s, "7");
   ASSERT_EQ(s.exit_code, 0) << name << ": " << s.err;
   EXPECT_FALSE(s.fell) << name;
   EXPECT_GE(s.liftoffs, 2) << name;
@@ -175,6 +177,42 @@ TEST(Balance, PaperRobotSurvivesEveryPushUpToTwentyNewtonSeconds) {
     EXPECT_FALSE(s.fell) << force_N << " N for 0.2 s";
     EXPECT_TRUE(s.both_feet_down) << force_N;
   }
+}
+
+// Every push from from_N to to_N, 0.5 N apart, for push_s: survived. The recovery's outcome had
+// been chaotic in these bands (at 0.5 N resolution falls scattered among survivals, and a
+// round-off-level change of the integrator's linear solve moved them; docs/controllers.md); a
+// band, not one force, checks that it no longer hangs on a hair. The end state is checked by
+// expect_stepped_and_stood at single forces: in a band some runs still take a step near 6 s.
+void expect_band_survived(const std::string& name, const std::string& model,
+                          const std::string& z_hip, double from_N, double to_N, double push_s) {
+  for (double force_N = from_N; force_N <= to_N + 1e-9; force_N += 0.5) {
+    const Stand s = stand(fmt::format("{}_{}", name, force_N), model, force_N, "{type: balance}",
+                          z_hip, push_s);
+    ASSERT_EQ(s.exit_code, 0) << name << " " << force_N << ": " << s.err;
+    EXPECT_FALSE(s.fell) << name << ": " << force_N << " N for " << push_s << " s";
+  }
+}
+
+// 18.6-20 N·s as 0.2 s pushes (93-100 N forward, 97-100 N backward) and as 0.1 s pushes
+// (176-180 N forward, 198-200 N backward), every 0.5 N. Before the fixes of docs/controllers.md
+// 93 N forward fell here, and with the integrator's solve changed at round-off 93.5, 96.5, 97,
+// 99.5, 177, 178 and 180 N. 181 N for 0.1 s still falls (docs/controllers.md).
+TEST(Balance, PaperRobotSurvivesEveryHalfNewtonNearTwentyNewtonSeconds) {
+  const std::string model = slurp(kPaperModel);
+  expect_band_survived("band_forward", model, "0.85", 93, 100, 0.2);
+  expect_band_survived("band_backward", model, "0.85", -100, -97, 0.2);
+  expect_band_survived("band_short_forward", model, "0.85", 176, 180, 0.1);
+  expect_band_survived("band_short_backward", model, "0.85", -200, -198, 0.1);
+}
+
+// The same bands on the second biped (before the fixes 176 and 177 N for 0.1 s fell here).
+TEST(Balance, AnotherBipedSurvivesEveryHalfNewtonNearTwentyNewtonSeconds) {
+  const std::string model = long_legged_model();
+  expect_band_survived("long_band_forward", model, "0.95", 93, 100, 0.2);
+  expect_band_survived("long_band_backward", model, "0.95", -100, -97, 0.2);
+  expect_band_survived("long_band_short_forward", model, "0.95", 176, 180, 0.1);
+  expect_band_survived("long_band_short_backward", model, "0.95", -200, -198, 0.1);
 }
 
 // The controller's parameters as for the paper's robot: its heights, reach and feet follow

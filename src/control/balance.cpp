@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -30,7 +31,8 @@ enum class Phase { stand = 0, step = 1, settle = 2, close = 3 };
 // Every length and time a scenario does not give is derived from the model in make_balance.
 struct Parameters {
   double com_height_m = 0.0, ankle_gain = 1.0, hip_gain_radpm = 0.0, max_pitch_rad = 0.3;
-  double step_margin_m = 0.0, step_time_s = 0.0, settle_s = 0.0, max_step_m = 0.0;
+  double step_margin_m = 0.0, step_time_s = 0.0, close_time_s = 0.0, settle_s = 0.0,
+         max_step_m = 0.0;
   double step_beyond_m = 0.0, foot_clearance_m = 0.0, blend_s = 0.05, start_s = 0.0;
   double signal_off_delay_s = 0.02, signal_lead_s = 0.03, cop_time_s = 0.0,
          rate_filter_s = 0.0;
@@ -45,6 +47,13 @@ enum Slot {
   kCaptureRate, kSettleFrom, kSlots
 };
 enum Block { kFrom, kPrevious, kGuess, kSag, kBlocks };
+
+// What a foot's sole sensors read: the sum of its points' normal forces.
+double foot_load_N(const SensorReadings& r, int foot) {
+  double load_N = 0.0;
+  for (const double n : r.feet[foot].point_normal_N) load_N += n;
+  return load_N;
+}
 
 // The quintic ramp 10u³ − 15u⁴ + 6u⁵ of u in [0, 1]: zero rate and acceleration at both ends.
 double quintic(double u) {
@@ -91,6 +100,14 @@ class Balance final : public Controller {
     double reference_m = 0.0, back_m = 0.0, front_m = 0.0;
   };
   Support support(double t_s, std::span<const double> state) const;
+  // One sole's: its middle, and its ends less the inset, for the foot's ankle at ankle_m.
+  Support sole(double ankle_m) const;
+  // The CoP shift's bound: half the sole.
+  double half_sole_m() const { return 0.5 * (biped_.legs[0].toe_m - biped_.legs[0].heel_m); }
+  // A tenth of the robot's weight: a sole carrying more is on the ground.
+  double loaded_N() const {
+    return 0.1 * biped_.model->total_mass_kg() * biped_.model->gravity_mps2();
+  }
   // The CoP the capture-point law wants, and held to the support.
   struct CopGoal {
     double reference_m = 0.0, wanted_m = 0.0, cop_m = 0.0;
@@ -99,9 +116,14 @@ class Balance final : public Controller {
   CopGoal cop_goal(double t_s, const Estimate& e, std::span<const double> state) const;
   void posture(const SensorReadings& r, const BipedPoseGoal& g, std::span<const double> state,
                std::vector<double>& angles) const;
+  void lowered_pose(const BipedPoseGoal& g, std::vector<double>& angles) const;
   void command_targets(const SensorReadings& r, const Estimate& e, std::span<double> state,
                        ControllerCommand& command) const;
   bool reaches(double step_m) const;
+  // How long the swing of a step or of the close lasts.
+  double swing_time_s(Phase phase) const {
+    return phase == Phase::close ? p_.close_time_s : p_.step_time_s;
+  }
   double height_m(double t_s, std::span<const double> state) const;
   void set_max_step();
   double block(std::span<const double> state, Block b, int servo) const {
@@ -126,7 +148,8 @@ Balance::Balance(const ControllerContext& c, Parameters p)
   const LegKinematics& leg = biped_.legs[0];
   const double sole_m = leg.toe_m - leg.heel_m;
   inset_m_ = 0.1 * sole_m;
-  if (p_.step_time_s == 0.0) p_.step_time_s = 1.5 * time_constant_s_;
+  if (p_.step_time_s == 0.0) p_.step_time_s = 0.8 * time_constant_s_;
+  if (p_.close_time_s == 0.0) p_.close_time_s = 1.5 * time_constant_s_;
   if (p_.settle_s == 0.0) p_.settle_s = 3.0 * time_constant_s_;
   if (p_.start_s == 0.0) p_.start_s = 4.0 * time_constant_s_;
   if (p_.cop_time_s == 0.0) p_.cop_time_s = 0.2 * time_constant_s_;
@@ -140,11 +163,13 @@ Balance::Balance(const ControllerContext& c, Parameters p)
         "step_margin_m", fmt::format("{:g} m must be > -{:g} m (half the sole: a step "
                                      "before the capture point leaves the sole's middle)",
                                      p_.step_margin_m, 0.5 * sole_m));
-  if (!(p_.signal_off_delay_s + p_.signal_lead_s < p_.step_time_s))
-    throw ControllerParameterError(
-        "step_time_s", fmt::format("{:g} s must be longer than the foot's {:g} s off the "
-                                   "ground's signal margins",
-                                   p_.step_time_s, p_.signal_off_delay_s + p_.signal_lead_s));
+  for (const auto& [key, swing_s] : {std::pair{"step_time_s", p_.step_time_s},
+                                     std::pair{"close_time_s", p_.close_time_s}})
+    if (!(p_.signal_off_delay_s + p_.signal_lead_s < swing_s))
+      throw ControllerParameterError(
+          key, fmt::format("{:g} s must be longer than the foot's {:g} s off the ground's "
+                           "signal margins",
+                           swing_s, p_.signal_off_delay_s + p_.signal_lead_s));
   set_max_step();
 }
 
@@ -239,8 +264,7 @@ Estimate Balance::estimate(const BipedComEstimate& at, const SensorReadings& r,
       moment_Nm += normal_N[i] * (state[kAnkle0 + f] + leg.point_x_m[i]);
     }
   }
-  if (sum_N > 0.1 * biped_.model->total_mass_kg() * biped_.model->gravity_mps2())
-    e.cop_m = moment_Nm / sum_N;
+  if (sum_N > loaded_N()) e.cop_m = moment_Nm / sum_N;
   return e;
 }
 
@@ -267,10 +291,9 @@ double Balance::landing_m(double t_s, const Estimate& e, std::span<const double>
 // less loaded foot, the ZMP assumed at the stance sole's end toward the push.
 void Balance::begin_step(const SensorReadings& r, const Estimate& e,
                          std::span<double> state) const {
-  double load_N[2] = {0.0, 0.0};
-  for (int f = 0; f < 2; ++f)
-    for (const double n : r.feet[f].point_normal_N) load_N[f] += n;
-  int swing = load_N[1] < load_N[0] ? 1 : 0;
+  // The less loaded foot; within a tenth of the weight of each other (the feet side by side,
+  // equally loaded), foot 1, so that the choice does not flip on round-off.
+  int swing = foot_load_N(r, 0) < foot_load_N(r, 1) - loaded_N() ? 0 : 1;
   // In a split stance the foot on the far side from the push steps past the other.
   const double a0 = state[kAnkle0], a1 = state[kAnkle1];
   if (std::abs(a1 - a0) > inset_m_) {
@@ -326,11 +349,21 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
   const double t = r.time_s, in_phase = t - state[kPhaseStart];
   const int stance = static_cast<int>(state[kStance]), other = 1 - stance;
   const auto next = [&](Phase phase) { enter(phase, t, state); };
-  switch (static_cast<Phase>(state[kPhase])) {
-    case Phase::stand:
-      if (t - state[kStart] >= p_.start_s && outside(e, support(t, state), p_.step_lookahead_s))
+  const auto phase = static_cast<Phase>(state[kPhase]);
+  // Both feet meant to be down: the other ankle is where the joints put it whenever its sole
+  // is on the ground. A swing foot may bounce after its touchdown and come down elsewhere; the
+  // support, the CoP estimate and the choice of the foot that closes read these records.
+  if ((phase == Phase::stand || phase == Phase::settle) && foot_load_N(r, other) > loaded_N())
+    state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
+  switch (phase) {
+    case Phase::stand: {
+      // After a close, as after a touchdown, ξ extrapolated at its rate only once its landing's
+      // ring has passed (kRestepDwell).
+      const double lookahead_s = in_phase >= kRestepDwell * time_constant_s_ ? p_.step_lookahead_s : 0.0;
+      if (t - state[kStart] >= p_.start_s && outside(e, support(t, state), lookahead_s))
         begin_step(r, e, state);
       return;
+    }
     case Phase::step:
       if (in_phase < 0.6 * p_.step_time_s) state[kLanding] = landing_m(t, e, state);
       if (in_phase < p_.step_time_s && !(in_phase > 0.5 * p_.step_time_s &&
@@ -338,24 +371,35 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
         return;
       return touch_down(t, e, state);
     case Phase::settle: {
-      // Another step when ξ has left both soles' range; else the rear foot closes beside the one
-      // the CoM has moved over, once ξ is within that one's sole.
+      // Another step when ξ has left both soles' range; else, after settle_s, the foot farther
+      // from ξ closes beside the other once lifting it changes nothing: ξ, ξ extrapolated over
+      // the close (ξ + ξ̇ close_time_s) and the sensed CoP all within the staying sole's usable
+      // range.
       if (in_phase >= kRestepDwell * time_constant_s_ && outside(e, support(t, state), 0.0))
         return begin_step(r, e, state);
-      state[kStance] = other;
-      const Support front = support(t, state);
-      state[kStance] = stance;
-      if (in_phase < p_.settle_s || e.capture_m > front.front_m || e.capture_m < front.back_m)
+      if (in_phase < p_.settle_s) return;
+      const double a0 = state[kAnkle0], a1 = state[kAnkle1];
+      const int stay = std::abs(e.capture_m - sole(a1).reference_m) <
+                               std::abs(e.capture_m - sole(a0).reference_m) ? 1 : 0;
+      const Support on = sole(state[kAnkle0 + stay]);
+      const auto within = [&](double x_m) { return x_m >= on.back_m && x_m <= on.front_m; };
+      if (!within(e.capture_m) || !within(e.capture_m + e.capture_rate_mps * p_.close_time_s) ||
+          !within(e.cop_m))
         return;
-      state[kStance] = other;
-      state[kSwingFrom] = state[kAnkle0 + stance];
-      state[kLanding] = state[kAnkle0 + other];
+      state[kStance] = stay;
+      state[kSwingFrom] = state[kAnkle0 + 1 - stay];
+      state[kLanding] = state[kAnkle0 + stay];
       return next(Phase::close);
     }
     case Phase::close:
-      if (in_phase < p_.step_time_s) return;
+      if (in_phase < p_.close_time_s) return;
       state[kAnkle0 + other] = state[kAnkle0 + stance] + e.other_ankle_m;
-      return next(Phase::stand);
+      next(Phase::stand);
+      // Standing again, the posture's CoM goal starts where the CoM is: the CoP shift the single
+      // support of the close wound up is not carried into the stance on both feet.
+      state[kCopShift] = std::clamp(e.com_m - support(t, state).reference_m, -half_sole_m(),
+                                    half_sole_m());
+      return;
   }
 }
 
@@ -368,9 +412,7 @@ Balance::Support Balance::support(double t_s, std::span<const double> state) con
   const int stance = static_cast<int>(state[kStance]), other = 1 - stance;
   const LegKinematics& leg = biped_.legs[0];
   const double a_stance = state[kAnkle0 + stance], a_other = state[kAnkle0 + other];
-  if (phase == Phase::step || phase == Phase::close)
-    return {a_stance + leg.sole_centre_m, a_stance + leg.heel_m + inset_m_,
-            a_stance + leg.toe_m - inset_m_};
+  if (phase == Phase::step || phase == Phase::close) return sole(a_stance);
   Support both{0.0, std::min(a_stance, a_other) + leg.heel_m + inset_m_,
                std::max(a_stance, a_other) + leg.toe_m - inset_m_};
   if (phase == Phase::settle) {
@@ -381,6 +423,12 @@ Balance::Support Balance::support(double t_s, std::span<const double> state) con
   const double start = state[kStartCom], middle = 0.5 * (a_stance + a_other) + leg.sole_centre_m;
   both.reference_m = start + (middle - start) * quintic((t_s - state[kStart]) / p_.start_s);
   return both;
+}
+
+Balance::Support Balance::sole(double ankle_m) const {
+  const LegKinematics& leg = biped_.legs[0];
+  return {ankle_m + leg.sole_centre_m, ankle_m + leg.heel_m + inset_m_,
+          ankle_m + leg.toe_m - inset_m_};
 }
 
 // The capture-point law (Pratt et al. 2006; the form of Englsberger et al. 2011): the CoP wanted
@@ -424,11 +472,36 @@ BipedPoseGoal Balance::goal(double t_s, const Estimate& e, std::span<const doubl
   g.com_m = Vec2(cop.reference_m + state[kCopShift] - stance_m, height_m(t_s, state));
   g.other_ankle_m = Vec2(state[kAnkle0 + other] - stance_m, 0.0);
   if (phase != Phase::step && phase != Phase::close) return g;
-  const double sigma = std::clamp((t_s - state[kPhaseStart]) / p_.step_time_s, 0.0, 1.0);
+  const double sigma = std::clamp((t_s - state[kPhaseStart]) / swing_time_s(phase), 0.0, 1.0);
   const double from = state[kSwingFrom], to = state[kLanding];
   g.other_ankle_m = Vec2(from + (to - from) * 0.5 * (1 - std::cos(M_PI * sigma)) - stance_m,
                          p_.foot_clearance_m * std::pow(std::sin(M_PI * sigma), 2));
   return g;
+}
+
+// The pose of the goal at the highest CoM the legs reach, when it is below the goal's and not
+// more than a quarter of the leg's length lower (bisection to 0.1 mm; from the crouch when the
+// guess does not converge); `angles` unchanged when even that is out of reach.
+void Balance::lowered_pose(const BipedPoseGoal& g, std::vector<double>& angles) const {
+  BipedPoseGoal lower = g;
+  double reached_m = g.com_m.y() - 0.25 * biped_.leg_length_m, missed_m = g.com_m.y();
+  lower.com_m.y() = reached_m;
+  std::vector<double> reached = angles;
+  if (!biped_pose(biped_, lower, reached)) {
+    reached = crouched_angles(biped_);
+    if (!biped_pose(biped_, lower, reached)) return;
+  }
+  while (missed_m - reached_m > 1e-4) {
+    lower.com_m.y() = 0.5 * (reached_m + missed_m);
+    std::vector<double> trial = reached;
+    if (biped_pose(biped_, lower, trial)) {
+      reached_m = lower.com_m.y();
+      reached = trial;
+    } else {
+      missed_m = lower.com_m.y();
+    }
+  }
+  angles = reached;
 }
 
 // The whole body's pose for the goal; in a step, the swing leg's then solved again from the
@@ -436,8 +509,9 @@ BipedPoseGoal Balance::goal(double t_s, const Estimate& e, std::span<const doubl
 // path over the ground even when the body has tilted on the stance foot's edge.
 void Balance::posture(const SensorReadings& r, const BipedPoseGoal& g,
                       std::span<const double> state, std::vector<double>& angles) const {
-  biped_pose(biped_, g, angles);
   const auto phase = static_cast<Phase>(state[kPhase]);
+  if (!biped_pose(biped_, g, angles) && (phase == Phase::settle || phase == Phase::close))
+    lowered_pose(g, angles);
   if (phase == Phase::step || phase == Phase::close)
     biped_swing_leg(biped_, r, g.stance, g.other_ankle_m, angles);
 }
@@ -446,7 +520,11 @@ void Balance::posture(const SensorReadings& r, const BipedPoseGoal& g,
 // quintic ramp. Their rates are those of the plan: the difference over one tick of the targets
 // at t and t − Δt with the sensors' feedback (ξ, the landing) the same in both, so that the
 // servos' Kd damps the joints' motion about the plan's and does not feed back, through the
-// rate of ξ, the joints' accelerations.
+// rate of ξ, the joints' accelerations. The swing leg's target at t − Δt is solved from the
+// robot at t moved back by its sensed joint and pitch rates (first order, no accelerations), so
+// that its rate carries the body's motion over the stance foot: without it the servos' Kd held
+// the swing leg's angles while the hip moved on, and the foot came down up to 8 cm past its
+// landing.
 void Balance::command_targets(const SensorReadings& r, const Estimate& e, std::span<double> state,
                               ControllerCommand& command) const {
   const int servos = biped_.servos;
@@ -455,7 +533,14 @@ void Balance::command_targets(const SensorReadings& r, const Estimate& e, std::s
   for (int s = 0; s < servos; ++s) angles[s] = block(state, kGuess, s);
   posture(r, goal(t, e, state), state, angles);
   earlier = angles;
-  posture(r, goal(before, e, state), state, earlier);
+  // The robot a tick ago at its sensed rates.
+  std::vector<double> angles_before(static_cast<size_t>(servos));
+  for (int s = 0; s < servos; ++s)
+    angles_before[s] = r.joint_angle_rad[s] - period_s_ * r.joint_rate_radps[s];
+  SensorReadings r_before = r;
+  r_before.joint_angle_rad = angles_before;
+  r_before.pelvis_pitch_rad -= period_s_ * r.pelvis_rate_radps;
+  posture(r_before, goal(before, e, state), state, earlier);
   const auto weight = [&](double at_s) {
     return quintic((at_s - state[kBlendStart]) / state[kBlendTime]);
   };
@@ -500,9 +585,8 @@ void Balance::tick(const SensorReadings& r, std::span<double> state,
   // The CoP shift integrates the sensed CoP's error: u̇ = (p_sensed − p) / cop_time_s.
   if (!std::isnan(e.cop_m)) {
     const double error_m = e.cop_m - cop_goal(r.time_s, e, state).cop_m;
-    const double half_m = 0.5 * (biped_.legs[0].toe_m - biped_.legs[0].heel_m);
-    state[kCopShift] =
-        std::clamp(state[kCopShift] + period_s_ * error_m / p_.cop_time_s, -half_m, half_m);
+    state[kCopShift] = std::clamp(state[kCopShift] + period_s_ * error_m / p_.cop_time_s,
+                                  -half_sole_m(), half_sole_m());
   }
   command_targets(r, e, state, command);
   // The swing foot's signal: off from just after it starts to just before it lands.
@@ -513,7 +597,7 @@ void Balance::tick(const SensorReadings& r, std::span<double> state,
   // A swing sole sunk below the stance sole's level (the body tilted on the stance foot's edge
   // and lowered the planned path into the ground) gets its signal on at once, and keeps it.
   if (e.other_sole_above_m < -kSunkDepth_m) state[kSunk] = 1;
-  if (in_phase >= p_.signal_off_delay_s && in_phase < p_.step_time_s - p_.signal_lead_s &&
+  if (in_phase >= p_.signal_off_delay_s && in_phase < swing_time_s(phase) - p_.signal_lead_s &&
       state[kSunk] == 0)
     command.foot_signal[1 - static_cast<int>(state[kStance])] = 0;
 }
@@ -532,6 +616,7 @@ std::shared_ptr<const Controller> make_balance(const ControllerContext& c) {
   read("hip_gain_radpm", p.hip_gain_radpm, false);
   read("max_pitch_rad", p.max_pitch_rad, true);
   read("step_time_s", p.step_time_s, false);
+  read("close_time_s", p.close_time_s, false);
   read("settle_s", p.settle_s, false);
   read("max_step_m", p.max_step_m, false);
   read("step_beyond_m", p.step_beyond_m, true);
@@ -553,8 +638,9 @@ std::shared_ptr<const Controller> make_balance(const ControllerContext& c) {
 
 ControllerType balance_type() {
   return {{"com_height_m", "ankle_gain", "hip_gain_radpm", "max_pitch_rad", "step_margin_m",
-           "step_time_s", "settle_s", "max_step_m", "step_beyond_m", "foot_clearance_m",
-           "blend_s", "start_s", "cop_time_s", "rate_filter_s", "step_lookahead_s", "sag_time_s"},
+           "step_time_s", "close_time_s", "settle_s", "max_step_m", "step_beyond_m",
+           "foot_clearance_m", "blend_s", "start_s", "cop_time_s", "rate_filter_s",
+           "step_lookahead_s", "sag_time_s"},
           make_balance};
 }
 
