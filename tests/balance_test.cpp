@@ -154,11 +154,9 @@ TEST(Balance, PaperRobotStepsWhenTheAnklesCannotHoldAndStandsAgain) {
   expect_stepped_and_stood("step_backward", model, -66, "0.85");
 }
 
-// The target: 20 N·s with a step, 100 N for 0.2 s forward and backward (measured limits
-// with 5 N steps: 115 N forward, -110 N backward; docs/controllers.md), and as a shorter push,
-// -200 N for 0.1 s and 180 N forward (measured to 210 N and -200 N in 10 N steps; 200 N forward
-// is survived too, but sag_time_s 1 % shorter than its default 0.102 s fells it, so it is not
-// checked here).
+// The target: 20 N·s with a step, 100 N for 0.2 s forward and backward, and as a
+// shorter push, -200 N for 0.1 s and 180 N forward (measured every 0.5 N, docs/controllers.md:
+// every push survived to 102 N and -108.5 N for 0.2 s, to 180.5 N and -200 N for 0.1 s).
 TEST(Balance, PaperRobotRecoversFromTwentyNewtonSecondsByStepping) {
   const std::string model = slurp(kPaperModel);
   expect_stepped_and_stood("twenty_forward", model, 100, "0.85");
@@ -228,9 +226,8 @@ TEST(Balance, AnotherBipedOfThePapersTopologyHoldsAndSteps) {
 }
 
 // 20 N·s on the second biped: 100 N for 0.2 s forward and backward, and -200 N for 0.1 s and
-// 180 N forward (measured limits: 0.2 s to 125 N and -115 N, 0.1 s to 210 N and -210 N; 200 N
-// forward for 0.1 s is survived too, but rate_filter_s 4 % shorter than its default 0.0134 s
-// fells it, so it is not checked here).
+// 180 N forward (measured every 0.5 N: to 115 N, 105 N with the integrator's solve changed at
+// round-off, and -109.5 N for 0.2 s; to 180.5 N and -200 N for 0.1 s).
 TEST(Balance, AnotherBipedRecoversFromTwentyNewtonSecondsByStepping) {
   const std::string model = long_legged_model();
   expect_stepped_and_stood("long_twenty_forward", model, 100, "0.95");

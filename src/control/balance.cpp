@@ -359,7 +359,8 @@ void Balance::update_phase(const SensorReadings& r, const Estimate& e,
     case Phase::stand: {
       // After a close, as after a touchdown, ξ extrapolated at its rate only once its landing's
       // ring has passed (kRestepDwell).
-      const double lookahead_s = in_phase >= kRestepDwell * time_constant_s_ ? p_.step_lookahead_s : 0.0;
+      const double lookahead_s =
+          in_phase >= kRestepDwell * time_constant_s_ ? p_.step_lookahead_s : 0.0;
       if (t - state[kStart] >= p_.start_s && outside(e, support(t, state), lookahead_s))
         begin_step(r, e, state);
       return;
