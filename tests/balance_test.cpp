@@ -302,6 +302,8 @@ TEST(Balance, BadParametersNameTheKey) {
       {"{type: balance, max_pitch_rad: 1.5}", "'controller.max_pitch_rad': 1.5 must be < 1 rad"},
       {"{type: balance, step_margin_m: -0.2}", "'controller.step_margin_m': -0.2 m must be >"},
       {"{type: balance, step_time_s: 0.04}", "'controller.step_time_s': 0.04 s must be longer"},
+      {"{type: balance, close_time_s: 0.04}", "'controller.close_time_s': 0.04 s must be longer"},
+      {"{type: balance, close_time_s: -1}", "'controller.close_time_s': -1 must be > 0"},
       {"{type: balance, rate_filter_s: -0.01}", "'controller.rate_filter_s': -0.01 must be > 0"},
       {"{type: balance, step_lookahead_s: -0.1}", "'controller.step_lookahead_s': -0.1 must be >= 0"},
       {"{type: balance, sag_time_s: -1}", "'controller.sag_time_s': -1 must be >= 0"},
