@@ -3,8 +3,9 @@
 // column-major storage: Cholesky, its solve and a matrix-vector product. Each is a template on
 // the size: N > 0 fixes n at compile time, so that the loops unroll and vectorise, N = 0 reads it
 // from the argument. At these sizes Eigen's dynamic-size routines spend more on their set-up than
-// on the ~n³/6 multiply-adds. The operations and their order are the same for every N, so any N
-// gives the same bits.
+// on the ~n³/6 multiply-adds, and a solve is bound by its chain of dependent operations, which
+// the layout below keeps short. The operations and their order are the same for every N, so any
+// N gives the same bits.
 #include <cmath>
 
 // Every loop unrolled whole when N fixes its bounds: a triangular loop's varying trip counts
@@ -19,47 +20,55 @@ constexpr int size_of(int n) {
   return N > 0 ? N : n;
 }
 
-/// A = L Lᵀ in place: the lower triangle of the n x n matrix m becomes L (the upper is neither
-/// read nor changed); false when A is not positive definite.
+/// A = L Lᵀ in place, for the solve below: the n x n matrix m's strict lower triangle becomes L's,
+/// its diagonal 1 / L(j, j), its strict upper triangle Lᵀ's (m(i, j) = L(j, i) for i < j), so
+/// that both triangular solves run down contiguous columns and multiply instead of divide. Reads
+/// only A's lower triangle; false when A is not positive definite (m is then neither).
 template <int N>
 bool cholesky_in_place(double* m, int n_runtime) {
-  const int n = size_of<N>(n_runtime);  // L(i, k) is m[k n + i]
+  const int n = size_of<N>(n_runtime);  // L(i, k) is m[k n + i]; for k < i, also m[i n + k]
   BIPEDSIM_UNROLL
   for (int j = 0; j < n; ++j) {
+    const double* row_j = m + j * n;  // L(j, k) for k < j, from the upper copy
     double d = m[j * n + j];
     BIPEDSIM_UNROLL
-    for (int k = 0; k < j; ++k) d -= m[k * n + j] * m[k * n + j];
+    for (int k = 0; k < j; ++k) d -= row_j[k] * row_j[k];
     if (!(d > 0.0)) return false;
     d = std::sqrt(d);
-    m[j * n + j] = d;
     BIPEDSIM_UNROLL
     for (int i = j + 1; i < n; ++i) {
+      const double* row_i = m + i * n;  // L(i, k) for k < j
       double sum = m[j * n + i];
       BIPEDSIM_UNROLL
-      for (int k = 0; k < j; ++k) sum -= m[k * n + i] * m[k * n + j];
+      for (int k = 0; k < j; ++k) sum -= row_i[k] * row_j[k];
       m[j * n + i] = sum / d;
+      m[i * n + j] = sum / d;
     }
+    m[j * n + j] = 1.0 / d;
   }
   return true;
 }
 
-/// Solves L Lᵀ x = b in place (x holds b on entry), L from cholesky_in_place.
+/// Solves L Lᵀ x = b in place (x holds b on entry), m from cholesky_in_place. Both passes by
+/// columns: each x(k), once known, is taken out of the rows still to come.
 template <int N>
-void cholesky_solve(const double* l, double* x, int n_runtime) {
+void cholesky_solve(const double* m, double* x, int n_runtime) {
   const int n = size_of<N>(n_runtime);
   BIPEDSIM_UNROLL
-  for (int i = 0; i < n; ++i) {  // L y = b
-    double sum = x[i];
+  for (int k = 0; k < n; ++k) {  // L y = b
+    const double* column = m + k * n;
+    const double xk = x[k] * column[k];
+    x[k] = xk;
     BIPEDSIM_UNROLL
-    for (int k = 0; k < i; ++k) sum -= l[k * n + i] * x[k];
-    x[i] = sum / l[i * n + i];
+    for (int i = k + 1; i < n; ++i) x[i] -= column[i] * xk;
   }
   BIPEDSIM_UNROLL
-  for (int i = n - 1; i >= 0; --i) {  // Lᵀ x = y
-    double sum = x[i];
+  for (int k = n - 1; k >= 0; --k) {  // Lᵀ x = y
+    const double* column = m + k * n;  // Lᵀ(i, k) = L(k, i) for i < k
+    const double xk = x[k] * column[k];
+    x[k] = xk;
     BIPEDSIM_UNROLL
-    for (int k = i + 1; k < n; ++k) sum -= l[i * n + k] * x[k];
-    x[i] = sum / l[i * n + i];
+    for (int i = 0; i < k; ++i) x[i] -= column[i] * xk;
   }
 }
 
