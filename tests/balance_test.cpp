@@ -193,24 +193,25 @@ void expect_band_survived(const std::string& name, const std::string& model,
 }
 
 // 18.6-20 N·s as 0.2 s pushes (93-100 N forward, 97-100 N backward) and as 0.1 s pushes
-// (176-180 N forward, 198-200 N backward), every 0.5 N. Before the fixes of docs/controllers.md
-// 93 N forward fell here, and with the integrator's solve changed at round-off 93.5, 96.5, 97,
-// 99.5, 177, 178 and 180 N. 181 N for 0.1 s still falls (docs/controllers.md).
+// (176-180 N forward, 198-200 N backward), every 0.5 N, on one robot standing at z_hip.
+void expect_bands_near_twenty_survived(const std::string& prefix, const std::string& model,
+                                       const std::string& z_hip) {
+  expect_band_survived(prefix + "band_forward", model, z_hip, 93, 100, 0.2);
+  expect_band_survived(prefix + "band_backward", model, z_hip, -100, -97, 0.2);
+  expect_band_survived(prefix + "band_short_forward", model, z_hip, 176, 180, 0.1);
+  expect_band_survived(prefix + "band_short_backward", model, z_hip, -200, -198, 0.1);
+}
+
+// Before the fixes of docs/controllers.md 93 N forward fell here, and with the integrator's
+// solve changed at round-off 93.5, 96.5, 97, 99.5, 177, 178 and 180 N. 181 N for 0.1 s still
+// falls (docs/controllers.md).
 TEST(Balance, PaperRobotSurvivesEveryHalfNewtonNearTwentyNewtonSeconds) {
-  const std::string model = slurp(kPaperModel);
-  expect_band_survived("band_forward", model, "0.85", 93, 100, 0.2);
-  expect_band_survived("band_backward", model, "0.85", -100, -97, 0.2);
-  expect_band_survived("band_short_forward", model, "0.85", 176, 180, 0.1);
-  expect_band_survived("band_short_backward", model, "0.85", -200, -198, 0.1);
+  expect_bands_near_twenty_survived("", slurp(kPaperModel), "0.85");
 }
 
 // The same bands on the second biped (before the fixes 176 and 177 N for 0.1 s fell here).
 TEST(Balance, AnotherBipedSurvivesEveryHalfNewtonNearTwentyNewtonSeconds) {
-  const std::string model = long_legged_model();
-  expect_band_survived("long_band_forward", model, "0.95", 93, 100, 0.2);
-  expect_band_survived("long_band_backward", model, "0.95", -100, -97, 0.2);
-  expect_band_survived("long_band_short_forward", model, "0.95", 176, 180, 0.1);
-  expect_band_survived("long_band_short_backward", model, "0.95", -200, -198, 0.1);
+  expect_bands_near_twenty_survived("long_", long_legged_model(), "0.95");
 }
 
 // The controller's parameters as for the paper's robot: its heights, reach and feet follow
